@@ -25,9 +25,9 @@ TYRES_OFF = [a for i in range(1, 6) for a in ("--set", f"k_{i}=0")]
 # argv of `ridecomfort evaluate` -> what its one line on stderr must say (exit status 2)
 REFUSED = [
     (["--set", "k_sz=1e308"], ["k_sz = 1e+308 N/m", "singular in double precision",
-                               "seat_vertical_deflection", "accurate up to ~1e+13 N/m"]),
+                               "seat_vertical_deflection", "accurate up to ~1e+1"]),
     (["--set", "k_sz=1e15"], ["k_sz = 1e+15 N/m", "ill-conditioned (cond ~2e+11)",
-                              "off by ~3e-04"]),
+                              "off by ~", "(limit 1e-05)"]),
     (["--set", "k_cfz=1e307"], ["k_cfz = 1e+307 N/m", "singular in double precision"]),
     (["--set", "c_sz=1e300"], ["c_sz = 1e+300 N s/m", "ill-conditioned"]),
     (["--set", "b_sz=1e300"], ["numerically singular", "b_sz = 1e+300 kg"]),

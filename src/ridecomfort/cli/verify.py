@@ -286,14 +286,16 @@ def _print_table(s: dict) -> None:
         for e in diag["gravity_stiffness"][:5]:
             print(f"    K[{e['row']}, {e['col']}]: {e['change']:+.1f} (linear {e['linear']:.1f})")
     lin = s["linearization_relative_difference"]
-    text = ", ".join(f"{k} {lin[k]:.1e}" for k in ("M", "C", "K", "Kf"))
+    text = ", ".join(f"{k} {_frobenius(lin[k], floor)}"
+                     for k, floor in (("M", 1e-14), ("C", 1e-14), ("K", 1e-7), ("Kf", 1e-7)))
     print(f"  twin linearization (g = 0) vs the linear model's M, C, K, Kf (relative Frobenius): "
           f"{text}; {lin['free_dofs']} DOFs from {lin['n_ode2']} coordinates, "
           f"{lin['n_constraints']} constraints")
     if "K_with_gravity" in lin:
         vs_model = lin["K_with_gravity_vs_gravity_model"]
-        print(f"  with gravity: twin K differs from the model's K by {lin['K_with_gravity']:.1e}"
-              + f", from the --gravity model's by {vs_model:.1e}")
+        print(f"  with gravity: twin K differs from the model's K by "
+              f"{_frobenius(lin['K_with_gravity'], 1e-7)}, from the --gravity model's by "
+              f"{_frobenius(vs_model, 1e-7)}")
     _print_metrics(s)
     ratios = s["min_tyre_load_ratio"]
     if ratios:
@@ -399,3 +401,9 @@ def _write_files(out: Path, v, model, summary) -> list[str]:
                                                indent=2) + "\n"
     write_files_atomic(contents)
     return files
+
+
+def _frobenius(value: float, floor: float) -> str:
+    """A relative difference [-] as printed, "<floor" below the floor its digits are noise at:
+    round-off (1e-14) for M and C, the twin's numerical differentiation (1e-7) for K."""
+    return "0" if value == 0 else f"<{floor:.0e}" if value < floor else f"{value:.1e}"
