@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import modification
+from . import modification, state_space
 from .causes import _because
 from .errors import UnstableModelError
 from .model import LinearModel, Matrices
@@ -152,11 +152,13 @@ def _validate(model: LinearModel, mats: Matrices, index=None) -> None:
         j = int(np.flatnonzero(~finite)[0])
         raise UnstableModelError(f"{model.name}: assembling M, C, K overflows double precision"
                                  f"{_because(model, j, index)}")
+    if model.networks:
+        state_space.node_kinds(model, mats.M, mats.C, mats.K)     # refuses a node held by nothing
     if not _passive_by_construction(model):
         model.validate(mats)
         return
     try:
-        np.linalg.cholesky(mats.M)
+        np.linalg.cholesky(model.mass_for_factorisation(mats.M))
         return
     except np.linalg.LinAlgError:
         pass
@@ -414,13 +416,30 @@ def _modal_group(idx, mats: Matrices, forcing: _Forcing, Cq: np.ndarray, phi: np
 
 
 def _forms(model: LinearModel, mats: Matrices, Cq: np.ndarray, engine: str) -> list:
-    """Split flattened configurations into modal and direct forms (no loop over configurations)."""
+    """Split flattened configurations into modal and direct forms (no loop over configurations).
+
+    Configurations whose network nodes are all second-order take the second-order modal form;
+    the others (a massless or a spring-less node) are grouped by their node kinds and take the
+    first-order form of :mod:`ridecomfort.state_space` (:func:`_first_order_group`)."""
     forcing = _Forcing.of(mats)
     everything = np.arange(mats.M.shape[0])
     if engine == "direct":
         return [_DirectForm(everything, mats.M, mats.C, mats.K, forcing)]
+    plain = np.ones(everything.size, dtype=bool)
+    if model.networks:
+        kinds = state_space.node_kinds(model, mats.M, mats.C, mats.K)
+        plain = np.all(kinds == state_space.SECOND, axis=-1)
     forms, direct = [], []
     for idx, phi in _free_modes(model, mats.K):
+        inside = plain[idx]
+        if not inside.all():
+            forms_, direct_ = _first_order_groups(model, idx[~inside], phi[~inside], mats,
+                                                  forcing, Cq, kinds[idx[~inside]])
+            forms += forms_
+            direct.append(direct_)
+            idx, phi = idx[inside], phi[inside]
+            if not idx.size:
+                continue
         # removing the free modes is exact only if none is damped or forced by the road
         coupled = _free_mode_coupling(mats, idx, phi)
         direct.append(idx[coupled])
@@ -434,6 +453,92 @@ def _forms(model: LinearModel, mats: Matrices, Cq: np.ndarray, engine: str) -> l
         forms.append(_DirectForm(direct, mats.M[direct], mats.C[direct], mats.K[direct],
                                  forcing.take(direct)))
     return [f for f in forms if f.idx.size]
+
+
+def _undamped_free_modes(model: LinearModel, idx, phi, mats: Matrices):
+    """Groups [(idx, phi_u)] of the free motions to remove in the first-order form: the part of
+    K's null space ``phi`` (len(idx), n, r) that no damper moves and that leaves every network
+    node at rest (a spring-less node's own null direction is kept: its position is dropped
+    there instead)."""
+    if phi.shape[-1] == 0:
+        return [(idx, phi)]
+    index = {d: i for i, d in enumerate(model.dofs)}
+    inner = np.array([index[n] for n in model.internal_dofs], dtype=int)
+    C = mats.C[idx]
+    scale = np.abs(C).max(axis=(-1, -2), keepdims=True) + 1e-300
+    stack = np.concatenate([phi[:, inner], (C @ phi) / scale], axis=-2)
+    _, sv, Vh = np.linalg.svd(stack, full_matrices=True)
+    sv = np.concatenate([sv, np.zeros(sv.shape[:-1] + (phi.shape[-1] - sv.shape[-1],))], -1)
+    null = sv <= 1e-9 * np.maximum(sv.max(axis=-1, keepdims=True), 1.0)
+    count = null.sum(axis=-1)
+    groups = []
+    for r in np.unique(count):
+        sel = np.flatnonzero(count == r)
+        basis = np.swapaxes(Vh[sel], -1, -2)[..., phi.shape[-1] - r:]
+        groups.append((idx[sel], phi[sel] @ basis))
+    return groups
+
+
+def _first_order_groups(model: LinearModel, idx, phi, mats: Matrices, forcing: _Forcing,
+                        Cq: np.ndarray, kinds: np.ndarray):
+    """Modal forms of configurations ``idx`` with massless or spring-less network nodes, by
+    node kinds: (forms, indices to solve directly)."""
+    forms, direct = [], [idx[:0]]
+    for row in np.unique(kinds, axis=0):
+        same = np.all(kinds == row, axis=-1)
+        for sub, phi_u in _undamped_free_modes(model, idx[same], phi[same], mats):
+            coupled = _free_mode_coupling(mats, sub, phi_u)
+            direct.append(sub[coupled])
+            if not coupled.all():
+                f, d = _first_order_group(model, sub[~coupled], phi_u[~coupled], mats, forcing,
+                                          Cq, row)
+                forms += f
+                direct.append(d)
+    return forms, np.concatenate(direct)
+
+
+def _first_order_group(model: LinearModel, idx, phi, mats: Matrices, forcing: _Forcing,
+                       Cq: np.ndarray, kinds: np.ndarray):
+    """Modal forms of configurations ``idx`` sharing node ``kinds``, from the exact first-order
+    form x' = A x + sum_d B_d u^(d) (:func:`ridecomfort.state_space.first_order_system`):
+    eigenvalues lam and right eigenvectors V of A, modal forcing P_d = V^-1 B_d, outputs
+    L = Cx V. Configurations whose modes are all conjugate pairs take the pair form.
+    Returns (forms, indices to solve directly: ill-conditioned or defective modes)."""
+    sub = _take(mats, idx)
+    m = mats.Kf.shape[-1]
+    system = state_space.first_order_system(model, sub, kinds, Cq, np.zeros((Cq.shape[0], m)),
+                                            phi if phi.shape[-1] else None)
+    if np.any(system.Cu):
+        raise UnstableModelError(f"{model.name}: an output reads a network node held by springs "
+                                 "only; read the element's deflection instead")
+    finite = np.isfinite(system.A).all(axis=(-1, -2))
+    lam, V = np.linalg.eig(np.where(finite[:, None, None], system.A, 0.0))
+    lam, V = lam.astype(complex, copy=False), V.astype(complex, copy=False)
+    with np.errstate(all="ignore"):
+        try:
+            W = np.linalg.inv(V)
+        except np.linalg.LinAlgError:
+            return [], idx
+        cond = np.linalg.norm(W, axis=-1).max(axis=-1)      # |w_k| |v_k| with |v_k| = 1
+        P = tuple(W @ system.B[d] for d in forcing.orders)
+        residual = np.zeros(idx.size)
+        for p, d in zip(P, forcing.orders):
+            Bd = system.B[d]
+            miss = _abs2(V @ p - Bd).sum(axis=(-1, -2))
+            residual = np.maximum(residual, np.sqrt(miss / (_abs2(Bd).sum(axis=(-1, -2)) + 1e-300)))
+    L = system.Cx @ V
+    ok = (finite & np.nan_to_num(cond <= MAX_MODAL_CONDITION) & (residual <= _RESIDUAL_TOL)
+          & np.all(np.isfinite(lam), axis=-1))
+    pairs = _conjugate_pairs(lam) & ok
+    forms = []
+    if pairs.any():
+        forms.append(_pair_form(idx[pairs], lam[pairs][:, 0::2], L[pairs][..., 0::2],
+                                forcing.orders, tuple(p[pairs][:, 0::2] for p in P)))
+    rest = ok & ~pairs
+    if rest.any():
+        forms.append(_ModalForm(idx[rest], lam[rest], L[rest], forcing.orders,
+                                tuple(p[rest] for p in P)))
+    return forms, idx[~ok]
 
 
 # ------------------------------------------------------------------------------- responses

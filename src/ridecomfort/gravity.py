@@ -93,9 +93,13 @@ def static_deflections(model: LinearModel, G: np.ndarray) -> dict:
     model : LinearModel
         The vehicle.
     G : ndarray
-        Generalised static loads [N, N m by DOF kind], batch + (n,).
+        Generalised static loads [N, N m by DOF kind], batch + (n,); a shorter last axis
+        (the vehicle's body coordinates only) leaves the network nodes unloaded (weightless).
     """
     K = replace(model, preloads=()).matrices().K
+    G = np.asarray(G, dtype=float)
+    if G.shape[-1] < model.n_dofs:
+        G = np.concatenate([G, np.zeros(G.shape[:-1] + (model.n_dofs - G.shape[-1],))], axis=-1)
     q0 = np.einsum("...ij,...j->...i", np.linalg.pinv(K, hermitian=True), G)
     residual = np.einsum("...ij,...j->...i", K, q0) - G
     size = np.linalg.norm(residual, axis=-1)
@@ -114,7 +118,9 @@ def static_deflections(model: LinearModel, G: np.ndarray) -> dict:
 
 def static_strut_forces(model: LinearModel, G: np.ndarray) -> dict:
     """Static force F_j = k_j (a_j . q0) [N] of every strut (compression < 0), with the
-    deflections of :func:`static_deflections`, rounded as :data:`_FORCE_DIGITS` says.
+    deflections of :func:`static_deflections`, rounded as :data:`_FORCE_DIGITS` says. A network
+    element's force is the sum of its links' at its first terminal (node 0); its links are
+    listed too.
 
     Parameters
     ----------
@@ -125,6 +131,8 @@ def static_strut_forces(model: LinearModel, G: np.ndarray) -> dict:
     """
     forces = {s.name: np.asarray(s.k, dtype=float) * d
               for s, d in zip(model.struts, static_deflections(model, G).values())}
+    for t in model.networks:
+        forces[t.name] = sum(forces[t.link_name(pair)] for pair, *_ in t.links if pair[0] == 0)
     floor = _FORCE_FLOOR * max(float(np.max(np.abs(f))) for f in forces.values())
     return {name: _collapsed(_rounded(f, floor)) for name, f in forces.items()}
 

@@ -70,9 +70,9 @@ class IntegrationPlan:
 
     The metrics' meaning (band, gain, terms) is :mod:`ridecomfort.metrics`'s. The rows ``Cq``,
     ``Cu`` of a force output are its strut's coordinate d [m]; ``forces`` holds per such row
-    ``(row, k, c, b)`` (each (b_batch,), the flattened batch of the model) and
-    :meth:`mean_squares` multiplies its |D|^2 by |Z|^2 = |k + j w c - w^2 b|^2 of each
-    configuration (F = Z D).
+    ``(row, law)`` (:class:`~ridecomfort.metrics.StrutLaw` or ``NetworkLaw`` over the flattened
+    batch of the model) and :meth:`mean_squares` multiplies its |D|^2 by |Z(jw)|^2 of each
+    configuration (F = Z D; Z = k + j w c - w^2 b for a strut, a network's dynamic stiffness).
 
     Attributes
     ----------
@@ -106,8 +106,8 @@ class IntegrationPlan:
         Per metric, its further outputs ``(row in outputs, derivative relative to the metric's,
         factor)`` [factor in the metric's unit per unit of the term's signal].
     forces : tuple
-        Per force output ``(row, k, c, b)``: its row and its strut's k [N/m], c [N s/m], b [kg] over
-        the flattened batch.
+        Per force output ``(row, law)``: its row and its element's law (impedance Z(jw) [N/m]
+        per configuration of the flattened batch).
     """
 
     metrics: tuple               # MetricSpec of each metric
@@ -124,7 +124,7 @@ class IntegrationPlan:
     tol: float
     max_refinements: int
     terms: tuple = ()            # per metric: (row, derivative - the metric's, factor) of its terms
-    forces: tuple = ()           # per force output row: (row, k, c, b), each (b_batch,)
+    forces: tuple = ()           # per force output row: (row, law: StrutLaw or NetworkLaw)
     _tables: dict = field(default_factory=dict, compare=False, repr=False)
     _lock: object = field(default_factory=threading.Lock, compare=False, repr=False)
 
@@ -266,9 +266,8 @@ class IntegrationPlan:
         w = self.tables(level)[0]
         configs = np.arange(S.shape[0]) if configs is None else np.asarray(configs)
         S = S.copy()
-        for row, k, c, b in self.forces:
-            S[:, row] *= metric_defs.impedance_power(k[configs, None], c[configs, None],
-                                                     b[configs, None], w)
+        for row, law in self.forces:
+            S[:, row] *= law.impedance_power(w, configs)
         return S
 
     def integrate(self, response, b: int, configs=None):
@@ -421,7 +420,7 @@ def integration_plan(model: LinearModel, speed: float, road: Road, *, tol: float
                   for m in model.metrics)
     elements = metric_defs.force_elements(model)
     metric_defs.check_terms(model.metrics, elements)
-    forces = tuple((wanted.index(o), *kcb) for o, kcb in elements.items() if o in wanted)
+    forces = tuple((wanted.index(o), law) for o, law in elements.items() if o in wanted)
     tau = model.delays(speed)
     tau_max = float(np.max(tau)) if tau.size else 0.0
     # panels at most 8 delay-ripple periods wide (15 Kronrod nodes each) at level 0

@@ -21,7 +21,8 @@ formed once, for both engines, by :func:`vector_sums`.
 A ``kind="force"`` output names a strut (``Output.element``) and is that strut's force
 F = k d + c d' + b d'' on its coordinate d = a.q + g.u (thesis eq. 13, 15, 20-29); in the
 frequency domain F(jw) = Z(jw) D(jw) with the impedance Z = k + j w c - w^2 b
-(:func:`impedance`, :func:`impedance_power`, :func:`force_elements`).
+(:func:`impedance`, :func:`impedance_power`, :func:`force_elements`); for an element that is a
+network (:class:`~ridecomfort.model.NetworkTerm`) Z(jw) is the network's dynamic stiffness.
 """
 from __future__ import annotations
 
@@ -37,7 +38,8 @@ from .errors import RideComfortError
 __all__ = ["COMFORT_BAND", "NAMED_BANDS", "REDUCTIONS", "MetricSpec", "VectorSum",
            "explicit_band", "band_name", "band_limits", "bands_for", "frequency_gain",
            "weighting_filter", "relative_terms", "signal", "from_mean_square", "vector_sums",
-           "impedance", "impedance_power", "force_elements", "check_terms"]
+           "impedance", "impedance_power", "StrutLaw", "NetworkLaw", "force_elements",
+           "check_terms"]
 
 #: ISO 2631-1 comfort band for weighted accelerations [Hz] (clause 6.4.1.1; thesis section 4).
 COMFORT_BAND = (0.5, 80.0)
@@ -346,16 +348,107 @@ def impedance_power(k, c, b, w) -> np.ndarray:
     return (k - w**2 * b) ** 2 + (w * c) ** 2
 
 
+@dataclass(frozen=True)
+class StrutLaw:
+    """The force law of a parallel strut, flattened over the model's batch.
+
+    Attributes
+    ----------
+    k : ndarray
+        Stiffness [N/m], shape (b,).
+    c : ndarray
+        Damping [N s/m], shape (b,).
+    b : ndarray
+        Inertance [kg], shape (b,).
+    """
+
+    k: np.ndarray
+    c: np.ndarray
+    b: np.ndarray
+
+    def impedance(self, w, configs=None) -> np.ndarray:
+        """Z(j w) [N/m], shape (b, nf) (or (len(configs), nf)).
+
+        Parameters
+        ----------
+        w : ndarray
+            Angular frequencies [rad/s], (nf,).
+        configs : array_like of int, optional
+            Configurations of the flattened batch (default all).
+        """
+        sel = slice(None) if configs is None else np.asarray(configs)
+        return impedance(self.k[sel, None], self.c[sel, None], self.b[sel, None], w)
+
+    def impedance_power(self, w, configs=None) -> np.ndarray:
+        """|Z(j w)|^2 [(N/m)^2], shape (b, nf) (or (len(configs), nf)).
+
+        Parameters
+        ----------
+        w : ndarray
+            Angular frequencies [rad/s], (nf,).
+        configs : array_like of int, optional
+            Configurations of the flattened batch (default all).
+        """
+        sel = slice(None) if configs is None else np.asarray(configs)
+        return impedance_power(self.k[sel, None], self.c[sel, None], self.b[sel, None], w)
+
+
+@dataclass(frozen=True)
+class NetworkLaw:
+    """The force law of a network element: F = Z(j w) D with Z its dynamic stiffness, the
+    Schur complement of its internal nodes (:meth:`ridecomfort.model.NetworkTerm.impedance`).
+
+    Attributes
+    ----------
+    term : NetworkTerm
+        The element.
+    batch : tuple of int
+        The model's batch shape.
+    """
+
+    term: object
+    batch: tuple
+
+    def impedance(self, w, configs=None) -> np.ndarray:
+        """Z(j w) [N/m], shape (b, nf) (or (len(configs), nf)).
+
+        Parameters
+        ----------
+        w : ndarray
+            Angular frequencies [rad/s], (nf,).
+        configs : array_like of int, optional
+            Configurations of the flattened batch (default all).
+        """
+        w = np.asarray(w, dtype=float)
+        Z = self.term.impedance(w, self.batch).reshape(-1, w.size)
+        return Z if configs is None else Z[np.asarray(configs)]
+
+    def impedance_power(self, w, configs=None) -> np.ndarray:
+        """|Z(j w)|^2 [(N/m)^2], shape (b, nf) (or (len(configs), nf)).
+
+        Parameters
+        ----------
+        w : ndarray
+            Angular frequencies [rad/s], (nf,).
+        configs : array_like of int, optional
+            Configurations of the flattened batch (default all).
+        """
+        Z = self.impedance(w, configs)
+        return Z.real ** 2 + Z.imag ** 2
+
+
 def force_elements(model) -> dict:
-    """{output name: (k, c, b)} of the model's ``kind="force"`` outputs, each the strut named
-    by its ``element`` (k [N/m], c [N s/m], b [kg], flattened over the model's batch, shape
-    (b,)); a one-line :class:`RideComfortError` if an output's kind and element do not fit.
+    """{output name: law} of the model's ``kind="force"`` outputs: a :class:`StrutLaw` for the
+    strut named by its ``element`` (k [N/m], c [N s/m], b [kg], flattened over the model's
+    batch, shape (b,)), a :class:`NetworkLaw` for a network element; a one-line
+    :class:`RideComfortError` if an output's kind and element do not fit.
 
     Parameters
     ----------
     model : LinearModel
         The model.
     """
+    networks = {t.name: t for t in getattr(model, "networks", ())}
     struts = {s.name: s for s in model.struts}
     batch = model.batch_shape
     out = {}
@@ -366,12 +459,15 @@ def force_elements(model) -> dict:
                 raise RideComfortError(f"output {o.name}: element {element!r} is for "
                                        f"kind='force' outputs; this one is {o.kind!r}")
             continue
+        if element in networks:
+            out[o.name] = NetworkLaw(networks[element], batch)
+            continue
         if element not in struts:
             raise RideComfortError(f"output {o.name}: kind='force' needs element = one of the "
                                    f"struts ({', '.join(struts)}), got {element!r}")
         s = struts[element]
-        out[o.name] = tuple(np.broadcast_to(np.asarray(v, dtype=float), batch).reshape(-1)
-                            for v in (s.k, s.c, s.b))
+        out[o.name] = StrutLaw(*(np.broadcast_to(np.asarray(v, dtype=float), batch).reshape(-1)
+                                 for v in (s.k, s.c, s.b)))
     return out
 
 
@@ -383,8 +479,8 @@ def check_terms(metrics, forces: Mapping) -> None:
     ----------
     metrics : iterable of MetricSpec
         The model's metrics.
-    forces : Mapping of str to tuple
-        Force output name to its strut's (k, c, b), from :func:`force_elements`.
+    forces : Mapping of str to StrutLaw or NetworkLaw
+        Force output name to its element's law, from :func:`force_elements`.
     """
     for m in metrics:
         if m.terms and any(o in forces for o in m.outputs):

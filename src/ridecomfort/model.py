@@ -14,6 +14,12 @@ longitudinal position behind the first axle), and three kinds of elements:
   static force, or a body's weight m g) times the Hessian of the exact coordinate it acts on,
   ``d2 d / dq2`` at the static equilibrium. Adds ``F H`` to K (gravity's stiffness, which the
   thesis's energy functions lack: :mod:`ridecomfort.gravity`).
+* :class:`NetworkTerm` -- an element that is a network of springs, dampers and inerters
+  (:mod:`ridecomfort.networks`) on ``d = a . q + g . u``: its internal nodes are extra DOFs of the
+  model and its links are ordinary struts between nodes (in :attr:`LinearModel.struts`, named
+  ``"element [i-j]"``); the term keeps what the element is as a whole (its dynamic stiffness
+  Z(jw), for force outputs). A node without inertance makes M singular: the engines take the
+  model's first-order form from :mod:`ridecomfort.state_space`.
 * :class:`Output` -- a response ``y = cq . q + cu . u`` (a position or a deflection, Table 3.5),
   or a strut's force ``k d + c d' + b d''`` on its coordinate d (``kind="force"``).
 
@@ -35,7 +41,7 @@ from .errors import UnstableModelError
 from .metrics import MetricSpec, VectorSum  # noqa: F401  (their home; imported from here too)
 
 __all__ = [
-    "Coefficients", "InertiaTerm", "Strut", "PreloadTerm", "Output", "RoadInput", "MetricSpec",
+    "Coefficients", "InertiaTerm", "Strut", "NetworkTerm", "PreloadTerm", "Output", "RoadInput", "MetricSpec",
     "VectorSum", "Matrices", "LinearModel", "first_order_form", "with_inputs",
 ]
 
@@ -91,6 +97,112 @@ class Strut:
     c: object = 0.0
     b: object = 0.0
     road: Coefficients = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class NetworkTerm:
+    """An element that is a one-port network (:func:`ridecomfort.networks.realise`) on the
+    relative coordinate ``d = a.q + g.u``.
+
+    Node 0 is the terminal at ``d``, node 1 the terminal at 0 (the element's other end), nodes
+    2, 3, ... the DOFs ``nodes`` (displacements along the element relative to its second end
+    [m]). Each link is a parallel k-c-b strut between two nodes, on the coordinate x_i - x_j with
+    x_0 = d, x_1 = 0 and x_n the node's DOF; :meth:`struts` gives them as :class:`Strut`s.
+
+    Attributes
+    ----------
+    name : str
+        The element's name.
+    dofs : Mapping of str to float
+        Coefficients a of its coordinate d per DOF [-, m/rad].
+    road : Mapping of str to float
+        Coefficients g per road input [-] (a tyre network: -1 on its input).
+    nodes : tuple of str
+        Names of the internal-node DOFs, nodes 2, 3, ... in order.
+    links : tuple of ((int, int), k, c, b)
+        Node pair and the link's stiffness [N/m], damping [N s/m] and inertance [kg] (floats or
+        arrays of the batch).
+    text : str
+        The network's text form (:func:`ridecomfort.networks.parse_network`).
+    """
+
+    name: str
+    dofs: Coefficients
+    road: Coefficients
+    nodes: tuple[str, ...]
+    links: tuple
+    text: str
+
+    def link_name(self, pair) -> str:
+        """The model strut name of the link between nodes ``pair`` = (i, j).
+
+        Parameters
+        ----------
+        pair : (int, int)
+            Node indices.
+        """
+        return f"{self.name} [{pair[0]}-{pair[1]}]"
+
+    def _coordinate(self, node: int) -> tuple[dict, dict]:
+        if node == 0:
+            return dict(self.dofs), dict(self.road)
+        if node == 1:
+            return {}, {}
+        return {self.nodes[node - 2]: 1.0}, {}
+
+    def struts(self) -> tuple[Strut, ...]:
+        """The links as struts on x_i - x_j (node 0 at d, node 1 at 0)."""
+        out = []
+        for (i, j), k, c, b in self.links:
+            (ai, gi), (aj, gj) = self._coordinate(i), self._coordinate(j)
+            dofs = dict(ai)
+            for n, v in aj.items():
+                dofs[n] = dofs.get(n, 0.0) - v
+            road = dict(gi)
+            for n, v in gj.items():
+                road[n] = road.get(n, 0.0) - v
+            out.append(Strut(self.link_name((i, j)), dofs, k, c, b, road))
+        return tuple(out)
+
+    def nodal_matrices(self, batch: tuple = ()):
+        """Nodal stiffness K [N/m], damping C [N s/m] and inertance B [kg], batch + (N, N).
+
+        Parameters
+        ----------
+        batch : tuple of int
+            Batch shape to broadcast the link values to.
+        """
+        N = len(self.nodes) + 2
+        mats = [np.zeros(tuple(batch) + (N, N)) for _ in range(3)]
+        for (i, j), *values in self.links:
+            for X, v in zip(mats, values):
+                v = np.broadcast_to(np.asarray(v, dtype=float), batch)
+                X[..., i, i] += v
+                X[..., j, j] += v
+                X[..., i, j] -= v
+                X[..., j, i] -= v
+        return tuple(mats)
+
+    def impedance(self, w, batch: tuple = ()) -> np.ndarray:
+        """Z(j w) [N/m]: force per unit of d, the Schur complement of the internal nodes in the
+        nodal dynamic stiffness K + j w C - w^2 B (the internal nodes carry no external load).
+
+        Parameters
+        ----------
+        w : ndarray
+            Angular frequencies [rad/s], shape (nf,), > 0.
+        batch : tuple of int
+            Batch shape of the model; the result is batch + (nf,).
+        """
+        K, C, B = self.nodal_matrices(batch)
+        w = np.asarray(w, dtype=float)
+        jw = (1j * w)[:, None, None]
+        Z = K[..., None, :, :] + jw * C[..., None, :, :] + jw ** 2 * B[..., None, :, :]
+        z = Z[..., 0, 0]
+        if Z.shape[-1] > 2:
+            zi = Z[..., 0, 2:]
+            z = z - np.einsum("...i,...i->...", zi, np.linalg.solve(Z[..., 2:, 2:], zi[..., None])[..., 0])
+        return z
 
 
 @dataclass(frozen=True)
@@ -228,6 +340,9 @@ class LinearModel:
         The parameter values the model was built from (for :meth:`with_params`).
     preloads : tuple of PreloadTerm
         Gravity's geometric-stiffness terms (empty without gravity).
+    networks : tuple of NetworkTerm
+        Elements that are networks; their links are in ``struts``, their internal nodes in
+        ``dofs``.
     builder : callable or None
         ``builder(params)`` rebuilds the model (for :meth:`with_params`).
     """
@@ -242,12 +357,18 @@ class LinearModel:
     vector_sums: tuple[VectorSum, ...] = ()
     params: Mapping[str, object] | None = None
     preloads: tuple[PreloadTerm, ...] = ()
+    networks: tuple[NetworkTerm, ...] = ()
     builder: Callable[..., "LinearModel"] | None = field(default=None, compare=False, repr=False)
 
     # ----------------------------------------------------------------- structure
     @property
     def n_dofs(self) -> int:
         return len(self.dofs)
+
+    @property
+    def internal_dofs(self) -> tuple[str, ...]:
+        """The DOFs that are internal nodes of network elements (after the physical ones)."""
+        return tuple(n for t in self.networks for n in t.nodes)
 
     @property
     def output_names(self) -> tuple[str, ...]:
@@ -415,6 +536,28 @@ class LinearModel:
         return A, B, Cs, Cu
 
     # ---------------------------------------------------------------- validation
+    def mass_for_factorisation(self, M: np.ndarray) -> np.ndarray:
+        """M with a unit diagonal entry on each network node that has no inertance (its row and
+        column are zero): positive definite exactly when the massive coordinates' M is, so a
+        Cholesky factorisation checks that (the massless nodes are first-order or static
+        states, :mod:`ridecomfort.state_space`).
+
+        Parameters
+        ----------
+        M : ndarray
+            Mass matrix [kg, kg m, kg m^2], batch + (n, n).
+        """
+        if not self.networks:
+            return M
+        index = {d: i for i, d in enumerate(self.dofs)}
+        idx = np.array([index[n] for n in self.internal_dofs], dtype=int)
+        d = np.diagonal(M, axis1=-2, axis2=-1)[..., idx]
+        if not np.any(d == 0):
+            return M
+        M = M.copy()
+        M[..., idx, idx] += (d == 0)
+        return M
+
     def validate(self, mats: Matrices | None = None) -> Matrices:
         """Check that the model is a passive mechanical system and return its matrices.
 
@@ -433,7 +576,7 @@ class LinearModel:
             if not np.allclose(X, np.swapaxes(X, -1, -2), rtol=1e-12, atol=0.0):
                 raise UnstableModelError(f"{self.name}: {label} matrix is not symmetric")
         try:
-            np.linalg.cholesky(mats.M)
+            np.linalg.cholesky(self.mass_for_factorisation(mats.M))
         except np.linalg.LinAlgError:
             raise UnstableModelError(f"{self.name}: mass matrix is not positive definite; "
                                      "check masses, inertias and inertances") from None

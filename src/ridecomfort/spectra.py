@@ -96,9 +96,8 @@ def frf(model: LinearModel, f, speed: float, mats: Matrices | None = None, *,
     out = np.empty((flat.M.shape[0], Cq.shape[0], f.size), dtype=complex)
     for form in _forms(model, flat, Cq, engine):
         out[form.idx] = _response(form, np.arange(form.idx.size), 2 * np.pi * f, E, Cq, Cu)
-    for name, (k, c, b) in metric_defs.force_elements(model).items():
-        i = model.output_names.index(name)
-        out[:, i] *= metric_defs.impedance(k[:, None], c[:, None], b[:, None], 2 * np.pi * f)
+    for name, law in metric_defs.force_elements(model).items():
+        out[:, model.output_names.index(name)] *= law.impedance(2 * np.pi * f)
     return np.swapaxes(out, -1, -2).reshape(batch + (f.size, Cq.shape[0]))
 
 @dataclass(frozen=True)

@@ -494,7 +494,8 @@ def _force_rows(model: LinearModel, names, C: np.ndarray, D: np.ndarray, A, B):
     for i, nm in enumerate(names):
         if nm not in forces:
             continue
-        k, c, b = (float(v[0]) for v in forces[nm])
+        law = forces[nm]
+        k, c, b = float(law.k[0]), float(law.c[0]), float(law.b[0])
         if (c or b) and np.any(D[i]):
             raise RideComfortError(f"output {nm}: the force of a strut with damping or inertance "
                                    "on a road input needs the road's rate; the time engine "

@@ -106,9 +106,13 @@ def _forces_from_coordinates(model, outputs: dict, fs: float) -> dict:
     from .metrics import force_elements
 
     out = dict(outputs)
-    for name, (k, c, b) in force_elements(model).items():
+    for name, law in force_elements(model).items():
         if name in out:
-            out[name] = element_force(float(k[0]), float(c[0]), float(b[0]), out[name], fs)
+            if not hasattr(law, "k"):
+                raise RideComfortError(f"output {name}: verify compares the force of a network "
+                                       "element not yet; compare its deflection instead")
+            out[name] = element_force(float(law.k[0]), float(law.c[0]), float(law.b[0]),
+                                      out[name], fs)
     return out
 
 

@@ -26,7 +26,8 @@ from typing import Mapping
 import numpy as np
 
 from ..errors import ParameterError, UnstableModelError
-from ..model import InertiaTerm, LinearModel, MetricSpec, Output, RoadInput, Strut, VectorSum
+from ..model import (InertiaTerm, LinearModel, MetricSpec, NetworkTerm, Output, RoadInput, Strut,
+                     VectorSum)
 from ..parameters import ParameterSet, ParameterSpec, validate_value
 from .description import Description, VehicleFileError
 from .expressions import NUMPY, ExpressionError
@@ -148,7 +149,47 @@ class Vehicle:
     # --------------------------------------------------------------------------- parameters
     @property
     def dofs(self) -> tuple:
+        """The body coordinates (a model adds its network elements' internal nodes)."""
         return self.description.dofs
+
+    def with_networks(self, networks: Mapping[str, object]) -> "Vehicle":
+        """The same vehicle with some elements or tyres replaced by networks.
+
+        Parameters
+        ----------
+        networks : Mapping of str to str or network
+            Element or tyre name to its network (text such as ``"parallel(spring(k_s),
+            series(damper(c_s), inerter(b_s)))"`` or a :mod:`ridecomfort.networks` object);
+            values are numbers [SI] or expressions of the vehicle's parameters.
+        """
+        from dataclasses import replace as _replace
+
+        from .. import networks as _networks
+        from ..errors import RideComfortError
+        from ..parameters import suggest
+        d = self.description
+        elements, tyres = dict(d.elements), dict(d.tyres)
+        for name, net in networks.items():
+            table = elements if name in elements else tyres if name in tyres else None
+            if table is None:
+                known = [*elements, *tyres]
+                raise RideComfortError(f"vehicle {self.name} has no element or tyre {name!r}"
+                                       f"{suggest(str(name), known)}; it has "
+                                       f"{', '.join(known)}")
+            try:
+                parsed = _networks.parse_network(net)
+            except RideComfortError as exc:
+                raise RideComfortError(f"network of {name}: {exc}") from None
+            unknown = sorted(_networks.parameter_names(parsed) - set(d.parameters))
+            if unknown:
+                raise RideComfortError(
+                    f"network of {name}: unknown parameter {unknown[0]!r}"
+                    f"{suggest(unknown[0], d.parameters)}; use numbers [SI] or the vehicle's "
+                    "parameters (ridecomfort parameters --vehicle ... lists them)")
+            from .expressions import parse as _parse
+            zero = _parse(0.0)
+            table[name] = _replace(table[name], k=zero, c=zero, b=zero, network=parsed)
+        return Vehicle(_replace(d, elements=elements, tyres=tyres))
 
     def parameters(self, **overrides) -> ParameterSet:
         """The independent parameters with validated overrides [SI]; derived ones are
@@ -355,14 +396,21 @@ class Vehicle:
             if motions[name][2]:
                 inertias.append(InertiaTerm(f"{name} pitch", geo.pitch_inertia[name],
                                             motions[name][2]))
-        struts, forms = [], {}
-        for name, e in d.elements.items():
-            forms[name] = (self._relative(motions, geo, *e.points, geo.angles[name], e.frame), {})
-            struts.append(Strut(name, forms[name][0], *self._law(e, values, "elements")))
-        for name, t in d.tyres.items():
-            forms[name] = (self.point_motion(motions, geo, *t.point)[1], {t.input: -1.0})
-            struts.append(Strut(name, forms[name][0], *self._law(t, values, "tyres"),
-                                road=forms[name][1]))
+        struts, forms, networks = [], {}, []
+        for table, entries in (("elements", d.elements), ("tyres", d.tyres)):
+            for name, e in entries.items():
+                if table == "elements":
+                    forms[name] = (self._relative(motions, geo, *e.points, geo.angles[name],
+                                                  e.frame), {})
+                else:
+                    forms[name] = (self.point_motion(motions, geo, *e.point)[1], {e.input: -1.0})
+                if e.network is None:
+                    struts.append(Strut(name, forms[name][0], *self._law(e, values, table),
+                                        road=forms[name][1]))
+                else:
+                    term = self._network(name, e.network, *forms[name], values, table)
+                    networks.append(term)
+                    struts.extend(term.struts())
         outputs = tuple(self._output(o, motions, geo, forms, values) for o in d.outputs.values())
         units = {o.name: o.unit for o in outputs}
         metrics = tuple(self._metric(m, units, values) for m in d.metrics.values())
@@ -370,8 +418,28 @@ class Vehicle:
         sums = tuple(self._vector_sum(s, metric_units) for s in d.vector_sums.values())
         roads = tuple(RoadInput(t.input, self._position(n, t, values, geo))
                       for n, t in d.tyres.items())
-        return LinearModel(d.name, self.dofs, tuple(inertias), tuple(struts), outputs, roads,
-                           metrics, sums, params=p, builder=partial(_rebuild, self))
+        dofs = self.dofs + tuple(n for t in networks for n in t.nodes)
+        return LinearModel(d.name, dofs, tuple(inertias), tuple(struts), outputs, roads,
+                           metrics, sums, params=p, networks=tuple(networks),
+                           builder=partial(_rebuild, self))
+
+    def _network(self, name, network, dofs, road, values, table: str) -> NetworkTerm:
+        """A network element: its internal nodes become DOFs ``"NAME: node i"`` and its links
+        struts (:class:`~ridecomfort.model.NetworkTerm`), values evaluated for the batch."""
+        from .. import networks
+        from ..errors import RideComfortError
+        where = f"[{table}.{name}] network"
+        try:
+            real = networks.realise(network)
+            links = tuple((st.nodes, *st.coefficients(values)) for st in real.struts)
+        except RideComfortError as exc:
+            raise self._error(where, str(exc)) from None
+        nodes = tuple(f"{name}: node {n.index}" for n in real.internal)
+        clash = set(nodes) & set(self.dofs)
+        if clash:
+            raise self._error(where, f"coordinate name {sorted(clash)[0]!r} is taken by a "
+                                     "body coordinate; rename it")
+        return NetworkTerm(name, dict(dofs), dict(road), nodes, links, str(network))
 
     def _position(self, name: str, tyre, values, geo) -> float:
         """A tyre's road position [m]: one number even in a batch (the engines take one set of
@@ -472,7 +540,8 @@ class Vehicle:
         model = self._linear(self.parameters())
         mats = model.matrices()
         names = self.dofs
-        diag = np.diagonal(mats.M)
+        n = len(names)
+        diag = np.diagonal(mats.M)[:n]
         for i, value in enumerate(diag):
             if not value > 0:
                 self._refuse_negative(model, "b", f"coordinate {names[i]} has no inertia")
@@ -486,14 +555,19 @@ class Vehicle:
                                   f"[{'kg m^2' if coord == 'pitch' else 'kg'}]: give the body a "
                                   f"{what.replace('_', ' ')} > 0 or remove the coordinate")
         try:
-            np.linalg.cholesky(mats.M)
+            np.linalg.cholesky(mats.M[:n, :n])
         except np.linalg.LinAlgError:
             self._refuse_negative(model, "b", "the mass matrix is not positive definite")
             raise self._error("[bodies]", "the mass matrix is singular: two coordinates move the "
                                           "same mass; remove one") from None
         w, V = np.linalg.eigh(mats.K)
         scale = max(float(np.max(np.abs(w))), 1e-300)
-        free = [V[:, i] for i in range(len(w)) if abs(w[i]) <= 1e-9 * scale]
+        null = V[:, np.abs(w) <= 1e-9 * scale]
+        # free motions of the bodies: the null space of K seen on the body coordinates (a
+        # network's internal node without a spring, e.g. the series inerter's midpoint, is a
+        # free motion of that node alone, not of the vehicle)
+        U, sv, _ = np.linalg.svd(null[:n], full_matrices=False)
+        free = [U[:, i] for i in range(len(sv)) if sv[i] > 1e-6]
         declared = len(self.description.rigid_body_modes)
         if len(free) > declared:
             vec = free[declared] if declared < len(free) else free[0]

@@ -33,21 +33,26 @@ NAME`` prints one):
     relative to the second, ``d = e . (u_1 - u_0)``, along ``direction`` (``"vertical"``,
     ``"fore-aft"`` or an angle [deg] from fore-aft towards up), in the vehicle frame or, with
     ``frame = "body"``, in that body's frame (it pitches with it); law ``k`` [N/m], ``c``
-    [N s/m], ``b`` [kg] in parallel. A direction is in degrees also when it is an expression: a
+    [N s/m], ``b`` [kg] in parallel, or instead ``network``: any series-parallel network of
+    springs, dampers and inerters as text, e.g. the series inerter
+    ``network = "parallel(spring(k_s), series(damper(c_s), inerter(b_s)))"``
+    (:mod:`ridecomfort.networks`; values are numbers [SI] or parameter expressions; Smith's
+    layouts S1-S8 and Ning's device are written out there). A direction is in degrees also when it is an expression: a
     parameter used there is ``kind = "ratio"``, ``unit = "1"`` in deg; one of ``kind = "angle"``
     is in rad, so write ``degrees(NAME)``.
 ``[tyres.NAME]``
     ``point`` (the wheel centre), ``input`` (the road input's name, default ``u_1``, ``u_2``, ...
     in file order), ``position`` [m] behind the first tyre declared (the delay tau = position /
     V, eq. 58; >= 0, so declare the front tyre first; omitted: the design distance of its point
-    behind the first tyre's point), ``k``, ``c``, ``b``: a vertical element from the point to the
-    road. A tyre with ``c`` or ``b`` forces through the road's rate: ``evaluate``, ``derive`` and
+    behind the first tyre's point), ``k``, ``c``, ``b`` (or a ``network``): a vertical element
+    from the point to the road. A tyre with ``c`` or ``b`` forces through the road's rate: ``evaluate``, ``derive`` and
     ``sweep`` take it, ``simulate`` and ``verify`` ask for ``c = b = 0`` (their time runs cannot
     take it yet).
 ``[outputs.NAME]``
     one of ``position = "body[.point]"`` with ``direction``; ``pitch = "body"`` [rad];
     ``deflection = "element"``; ``between = [p1, p0]`` with ``direction`` (a relative
-    displacement); ``force = "element"`` [N] (k d + c d' + b d'', e.g. the dynamic tyre load).
+    displacement); ``force = "element"`` [N] (k d + c d' + b d'', e.g. the dynamic tyre load;
+    Z(s) d for a network).
 ``[metrics.NAME]``
     ``output``, ``derivative`` (0, 1, 2), ``weighting`` (``"Wk"``, ``"Wd"``, ...; ISO 2631-1),
     ``band`` (``"comfort"`` 0.5-80 Hz, ``"road"`` 0.01 V-10 V Hz, or ``[lo, hi]`` [Hz]),
@@ -212,6 +217,9 @@ class Element:
         Damping [N s/m].
     b : Expression
         Inertance [kg].
+    network : Parallel or Series or Spring or Damper or Inerter or None
+        The element's network (:mod:`ridecomfort.networks`) when the file gives ``network``
+        instead of k, c, b (which are then 0).
     """
 
     name: str
@@ -221,6 +229,7 @@ class Element:
     k: Expression
     c: Expression
     b: Expression
+    network: object = None
 
 
 @dataclass(frozen=True)
@@ -244,6 +253,8 @@ class Tyre:
         Damping [N s/m].
     b : Expression
         Inertance [kg].
+    network : Parallel or Series or Spring or Damper or Inerter or None
+        The tyre's network when the file gives ``network`` instead of k, c, b.
     """
 
     name: str
@@ -253,6 +264,7 @@ class Tyre:
     k: Expression
     c: Expression
     b: Expression
+    network: object = None
 
 
 @dataclass(frozen=True)
@@ -724,7 +736,33 @@ def _joints(r: _Reader, table: dict, bodies: dict) -> dict:
 
 
 def _law(r: _Reader, entry: dict, where: str, known) -> tuple:
-    return tuple(r.expression(entry, key, where, known, default=0.0) for key in ("k", "c", "b"))
+    """(k, c, b, network) of an element or tyre: a parallel law, or a ``network`` instead."""
+    if "network" not in entry:
+        return tuple(r.expression(entry, key, where, known, default=0.0)
+                     for key in ("k", "c", "b")) + (None,)
+    given = [key for key in ("k", "c", "b") if key in entry]
+    if given:
+        r.fail(where, given[0], "give either k, c, b or a network, not both (write the parallel "
+                                "parts into the network)")
+    return (parse(0.0),) * 3 + (_network(r, entry["network"], where, known),)
+
+
+def _network(r: _Reader, text, where: str, known):
+    """The parsed network of a ``network`` key, its parameters checked against ``known``."""
+    from .. import networks
+    if not isinstance(text, str):
+        r.fail(where, "network", f"must be text such as \"parallel(spring(k), damper(c))\", "
+                                 f"got {text!r}")
+    try:
+        net = networks.parse_network(text)
+    except RideComfortError as exc:
+        r.fail(where, "network", str(exc))
+    unknown = sorted(networks.parameter_names(net) - set(known))
+    if unknown:
+        from ..parameters import suggest
+        r.fail(where, "network", f"unknown parameter {unknown[0]!r}"
+                                 f"{suggest(unknown[0], known)} in {text!r}")
+    return net
 
 
 def _elements(r: _Reader, table: dict, bodies: dict, known) -> dict:
@@ -733,7 +771,8 @@ def _elements(r: _Reader, table: dict, bodies: dict, known) -> dict:
         where = f"elements.{name}"
         if not isinstance(entry, dict):
             r.fail(where, "", "must be a table")
-        r.keys(entry, ("between", "direction", "frame", "k", "c", "b", "description"), where)
+        r.keys(entry, ("between", "direction", "frame", "k", "c", "b", "network", "description"),
+               where)
         pair = r.list(entry, "between", where, length=2)
         points = tuple(r.point(p, where, "between", bodies) for p in pair)
         if points[0] == points[1]:
@@ -755,7 +794,8 @@ def _tyres(r: _Reader, table: dict, bodies: dict, known, elements: set) -> dict:
             r.fail(where, "", "must be a table")
         if name in elements:
             r.fail(where, "", f"{name!r} is also an element's name")
-        r.keys(entry, ("point", "input", "position", "k", "c", "b", "description"), where)
+        r.keys(entry, ("point", "input", "position", "k", "c", "b", "network", "description"),
+               where)
         point = r.point(entry.get("point"), where, "point", bodies)
         inp = entry.get("input", f"u_{i}")
         if not isinstance(inp, str) or not inp.isidentifier() or inp in inputs:
