@@ -63,6 +63,7 @@ from .vehicles.expressions import ExpressionError
 __all__ = [
     "Spring", "Damper", "Inerter", "Parallel", "Series", "Strut", "InternalNode", "Realisation",
     "parse_network", "dynamic_stiffness", "symbolic_dynamic_stiffness", "equivalent_inertance",
+    "transmissibility",
     "realise", "smith_layout", "ning_device", "maxwell", "SMITH_LAYOUTS", "parameter_names",
 ]
 
@@ -393,6 +394,39 @@ def equivalent_inertance(network, omega, values: Mapping | None = None):
     if np.any(omega == 0):
         raise RideComfortError("equivalent inertance needs omega [rad/s] != 0")
     return dynamic_stiffness(network, 1j * omega, values).real / (-omega ** 2)
+
+
+def transmissibility(network, m, omega, values: Mapping | None = None):
+    """X/X0 of a mass m on the network to a moving base: Z(j omega) / (Z(j omega) - m omega^2).
+
+    Thesis eq. 7, Q = Z_I / (Z_m + Z_I), with the impedances (force per velocity) Z_I = Z/(j omega)
+    of the network and Z_m = j omega m of the mass; for a parallel spring, damper and inerter
+    (S3, eq. 6) it is eq. 8. Where the network's Z is infinite (a lossless series resonance)
+    the mass follows the base, X/X0 = 1.
+
+    Parameters
+    ----------
+    network : str or Spring or Damper or Inerter or Parallel or Series
+        The network between the base (one terminal) and the mass (the other).
+    m : float or array_like
+        The isolated mass [kg], > 0.
+    omega : float or array_like
+        Angular frequency [rad/s].
+    values : Mapping of str to float or array_like, optional
+        Parameter name to value [SI unit of the element: N/m, N s/m, kg].
+
+    Returns
+    -------
+    complex ndarray
+        X/X0 [-] at each omega, broadcast against the values.
+    """
+    m = np.asarray(m, dtype=float)
+    if not np.all(np.isfinite(m)) or np.any(m <= 0):
+        raise RideComfortError(f"transmissibility needs a mass m [kg] > 0, got {m!r}")
+    omega = np.asarray(omega, dtype=float)
+    z = dynamic_stiffness(network, 1j * omega, values)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(np.isinf(z), 1.0 + 0j, z / (z - m * omega ** 2))
 
 
 def symbolic_dynamic_stiffness(network, s=None):

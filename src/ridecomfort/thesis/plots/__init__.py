@@ -10,7 +10,8 @@ One module per kind of figure, all re-exported here (``from ridecomfort.thesis i
 * :mod:`.style`: rcParams, colours, the pair and trace conventions, figure creation and saving;
 * :mod:`.standards`: ISO 2631-1 weightings (Fig. 2.7), ISO 8608 road PSDs (Figs. 2.2, 2.8, 2.9),
   a synthesized profile and its PSD (Figs. 3.1, 3.2);
-* :mod:`.isolator`: the 1-DOF isolator with an inerter (Figs. 2.13, 2.15, 2.16, 2.18; eqs. 8, 9);
+* :mod:`.isolator`: the 1-DOF isolator with an inerter (Figs. 2.13, 2.15, 2.16, 2.18; eqs. 8, 9) and
+  on Smith's layouts;
 * :mod:`.maps`: the RMS and J1-J2 maps of the case grids (Figs. 3.13-3.16, Chapter 4);
 * :mod:`.responses`: overlaid time histories (Figs. 3.7-3.12), the pairs' PSDs and time histories
   (Chapter 4) and gravity's effect against speed;
@@ -27,7 +28,8 @@ with the inerter.
 from __future__ import annotations
 
 from .checks import legend_overlaps
-from .isolator import bode_construction, equivalent_inertance, transmissibility
+from .isolator import (bode_construction, equivalent_inertance, layout_transmissibility,
+                       transmissibility)
 from .maps import j_paths, methodology, rms_paths
 from .responses import gravity_speed_effect, overlays, pair_psds, time_histories
 from .standards import (profile_psd, road_band_psds, road_class_psds, road_profile,
@@ -41,7 +43,7 @@ __all__ = [
     "STYLE", "OMEGA_N", "PNG_DPI", "PAIR_COLOURS", "PATH_COLOUR", "BEST_COLOUR", "Trace",
     "pair_trace", "pair_label", "decade_label", "save", "weighting_curves", "road_class_psds",
     "road_band_psds", "road_speed_psds", "transmissibility", "bode_construction",
-    "equivalent_inertance", "road_profile", "profile_psd", "overlays", "rms_paths", "methodology",
+    "equivalent_inertance", "layout_transmissibility", "road_profile", "profile_psd", "overlays", "rms_paths", "methodology",
     "j_paths", "pair_psds", "time_histories", "ELEMENT_COLOURS", "vehicle_diagram",
     "legend_overlaps", "gravity_speed_effect",
 ]

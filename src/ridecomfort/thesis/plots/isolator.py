@@ -1,6 +1,7 @@
 """Figures of the 1-DOF isolator with an inerter (Chapter 2): its transmissibility (Fig. 2.13,
 eq. 8), the Bode construction of eq. 8 from numerator and denominator (Figs. 2.15, 2.16) and the
-frequency-dependent equivalent inertance of Ning's device (Fig. 2.18, eq. 9).
+frequency-dependent equivalent inertance of Ning's device (Fig. 2.18, eq. 9), and the isolator
+on each of Smith's layouts S1-S8 and on Ning's device (beyond the thesis).
 """
 from __future__ import annotations
 
@@ -13,7 +14,7 @@ from matplotlib.figure import Figure
 from .style import OMEGA_N, _new_figure, _styled
 
 __all__ = [
-    "transmissibility", "bode_construction", "equivalent_inertance",
+    "transmissibility", "bode_construction", "equivalent_inertance", "layout_transmissibility",
 ]
 
 
@@ -70,7 +71,9 @@ def bode_construction(omega, panels: Sequence[tuple]) -> Figure:
 
 
 @_styled
-def equivalent_inertance(f, curves: Mapping[float, np.ndarray], b1: float, b2: float) -> Figure:
+def equivalent_inertance(f, curves: Mapping[float, np.ndarray], b1: float, b2: float,
+                         markers: Mapping[float, np.ndarray] | None = None,
+                         every: int = 30) -> Figure:
     """Fig. 2.18: frequency-dependent equivalent inertance of Ning's device (eq. 9).
 
     Parameters
@@ -78,15 +81,27 @@ def equivalent_inertance(f, curves: Mapping[float, np.ndarray], b1: float, b2: f
     f : array_like
         Frequency [Hz].
     curves : mapping damping c [N s/m] -> b_eq [kg]
-        Equivalent inertance per damper setting.
+        Equivalent inertance per damper setting, drawn as lines (the network model).
     b1, b2 : float
         Fixed and switchable inertance of the device [kg] (shown as limits).
+    markers : mapping damping c [N s/m] -> b_eq [kg], optional
+        The same on ``f`` from another source (eq. 9 in closed form), drawn as markers on
+        every ``every``-th frequency in the colour of the line.
+    every : int
+        Marker spacing in grid points.
     """
     fig = _new_figure(8.0, 4.4)
     ax = fig.add_subplot()
     colours = matplotlib.colormaps["plasma"](np.linspace(0.0, 0.8, len(curves)))
+    f = np.asarray(f)
     for (c, b), colour in zip(curves.items(), colours):
         ax.semilogx(f, b, color=colour, label=f"c = {c:g} N s/m")
+        if markers is not None:
+            ax.semilogx(f[::every], np.asarray(markers[c])[::every], color=colour,
+                        linestyle="none", marker="o", markersize=4, markerfacecolor="none")
+    if markers is not None:
+        ax.plot([], [], color="0.3", linestyle="none", marker="o", markerfacecolor="none",
+                label="eq. 9 (closed form)")
     for value, text in ((b1, "b₁ (damper free)"), (b1 + b2, "b₁ + b₂ (damper locked)")):
         ax.axhline(value, color="0.4", linewidth=0.8, linestyle=":")
         ax.annotate(f"{text} = {value:g} kg", (f[0], value), xytext=(3, 3),
@@ -97,4 +112,35 @@ def equivalent_inertance(f, curves: Mapping[float, np.ndarray], b1: float, b2: f
     ax.set_ylabel("equivalent inertance b_eqv [kg]")
     ax.set_title(f"b_eqv = b₁ + b₂c² / (c² + b₂²ω²) with b₁ = {b1:g} kg, b₂ = {b2:g} kg")
     ax.legend(loc="center left")
+    return fig
+
+
+@_styled
+def layout_transmissibility(f, panels: Sequence[tuple]) -> Figure:
+    """|X/X0| [dB] of one isolator mass on several networks (Smith's layouts, Ning's device).
+
+    Parameters
+    ----------
+    f : array_like
+        Frequency [Hz].
+    panels : sequence of (title, {label: magnitude [dB]})
+        One axes per panel, one line per network; a label starting with "S1" (the
+        conventional strut, for reference) is drawn thin and grey.
+    """
+    fig = _new_figure(11.0, 4.4)
+    axes = np.atleast_1d(fig.subplots(1, len(panels), sharey=True))
+    styles = ("-", "--", "-.", ":")
+    for ax, (title, curves) in zip(axes, panels):
+        colours = matplotlib.colormaps["tab10"](np.arange(len(curves)))
+        for i, ((label, db), colour) in enumerate(zip(curves.items(), colours)):
+            if label.startswith("S1"):
+                ax.semilogx(f, db, color="0.55", linewidth=0.9, label=label)
+            else:
+                ax.semilogx(f, db, color=colour, linestyle=styles[i % len(styles)], label=label)
+        ax.axhline(0.0, color="0.3", linewidth=0.7)
+        ax.set_xlim(np.min(f), np.max(f))
+        ax.set_xlabel("frequency [Hz]")
+        ax.set_title(title)
+        ax.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0), frameon=False)
+    axes[0].set_ylabel("transmissibility |X/X₀| [dB]")
     return fig

@@ -47,6 +47,8 @@ from .data import (CAB_RESPONSES, CASE_FIGURES, DEFAULT_ROAD_LENGTH, MAX_FS, MAX
                    SEAT_RESPONSES, ZOOM, _DIRECTION_WORDS, _pair_text, axle_position_table,
                    best_pairs, bode_terms, case4_best_text, configuration_model,
                    equivalent_inertance, isolator_data, j_columns, j_form_table,
+                   layout_eq8_difference,
+                   layout_table_rows, layout_transmissibility_data, ning_inertance_data,
                    machine_description, min_road_length, pair_rows, pair_spectra,
                    parameter_table, parameters_sha256, profile_psd_data, resonance_grid,
                    road_band_data, road_class_data, road_speed_data, weighting_data)
@@ -238,7 +240,7 @@ class _Figures:
 
 
 # ------------------------------------------------------------------------ figures by chapter
-def _chapter2(figs: _Figures, road: Road):
+def _chapter2(figs: _Figures, road: Road) -> Table:
     from .. import plots
     f, gains, bands, band_gains = weighting_data()
     desc = {"Wk": "Wk: vertical z (seat)", "Wd": "Wd: horizontal x, y (seat)",
@@ -280,15 +282,70 @@ def _chapter2(figs: _Figures, road: Road):
              "with mu = 0.5 the numerator is second order (+40 dB/decade after the anti-resonance) "
              "and the total becomes flat.", "Chapter 2", plots.bode_construction(w, panels))
     fq = np.geomspace(0.1, 100.0, 600)
-    curves = {c: equivalent_inertance(fq, NING_B1, NING_B2, c) for c in NING_DAMPERS}
+    curves, eq9, diff = ning_inertance_data(fq, NING_B1, NING_B2, NING_DAMPERS)
     figs.add("fig2_18_equivalent_inertance", "2.18", "Frequency-dependent equivalent inertance (eq. 9)",
              f"Ning et al.'s variable inertance device: a fixed inertance b1 in parallel with a "
              f"switchable inertance b2 in series with a controllable damper c, b_eqv = b1 + "
-             f"b2 c^2/(c^2 + b2^2 omega^2) (eq. 9, with b2 where the thesis prints b). The thesis "
+             f"b2 c^2/(c^2 + b2^2 omega^2) (eq. 9, with b2 where the thesis prints b). Lines: the "
+             f"device as a network, b_eqv = Re Z(j omega)/(-omega^2) (ridecomfort.networks); "
+             f"circles: eq. 9 in closed form. They coincide: the largest relative difference over "
+             f"the {fq.size} frequencies is {diff:.1e}. The thesis "
              f"gives no device values: b1 = {NING_B1:g} kg, b2 = {NING_B2:g} kg and "
              f"c = {', '.join(f'{c:g}' for c in NING_DAMPERS)} N s/m are illustrative. The inertance "
              "falls from b1 + b2 to b1 above the corner c/(2 pi b2), later for a larger damper.",
-             "Chapter 2", plots.equivalent_inertance(fq, curves, NING_B1, NING_B2))
+             "Chapter 2", plots.equivalent_inertance(fq, curves, NING_B1, NING_B2, markers=eq9))
+    return _layouts(figs)
+
+
+#: Legend text of the layouts' figure (the table gives the full descriptions).
+_LAYOUT_LABELS = {"S1": "conventional", "S2": "spring in series with c", "S3": "parallel inerter",
+                  "S4": "series inerter", "S5": "equal centring springs",
+                  "S6": "two centring springs", "S7": "S5 + series spring",
+                  "S8": "S6 + series spring", "Ning": "Ning's device"}
+
+
+def _layouts(figs: _Figures) -> Table:
+    """The Fig. 2.13 isolator on each of Smith's layouts (Fig. 2.12) and on Ning's device (Fig.
+    2.17): a figure beyond the thesis and its table of peaks and asymptotes."""
+    from .. import plots
+    f, curves, v = layout_transmissibility_data()
+    rows = layout_table_rows(f, curves, v)
+    # the refined peaks join the grid, so the light damping's peaks are drawn at their height
+    f, curves, v = layout_transmissibility_data(v, np.union1d(f, [r[3] for r in rows]))
+    db = {name: 20 * np.log10(np.abs(t)) for name, t in curves.items()}
+    label = {name: f"{name}: {short}" for name, short in _LAYOUT_LABELS.items()}
+    left = {label[n]: db[n] for n in ("S1", "S2", "S3", "S4")}
+    right = {label[n]: db[n] for n in ("S1", "S5", "S6", "S7", "S8", "Ning")}
+    fn = np.sqrt(v["k"] / v["m"]) / (2 * np.pi)
+    diff = layout_eq8_difference(f, curves, v)
+    figs.add("fig2_13b_layout_transmissibility", "", "The isolator on Smith's layouts S1-S8 and "
+             "on Ning's device",
+             f"|X/X0| = |Z(j omega)/(Z(j omega) - m omega^2)| (eq. 7 with the network's impedance "
+             f"Z/(j omega); eq. 8 for S3) of a mass m = {v['m']:g} kg on each layout, with Fig. "
+             f"2.13's zeta = 0.001 and mu = b/m = 0.5 made dimensional: k = {v['k']:.4g} N/m "
+             f"(f_n = {fn:g} Hz, so f in Hz reads as Omega), c = {v['c']:.4g} N s/m, "
+             f"b = {v['b']:g} kg. The thesis gives no other values; chosen here: centring and "
+             f"series springs k1 = k, k2 = {v['k2'] / v['k']:g} k, k3 = {v['k3'] / v['k']:g} k; "
+             f"Ning's device beside k and c with b1 = b2 = b/2 and its damper "
+             f"c_n = b2 omega_n = {v['c_n']:.4g} N s/m (eq. 9's corner at f_n). S3 is Fig. 2.13's "
+             f"parallel inerter: largest relative difference from eq. 8 {diff:.1e}. S2 and S5-S8 "
+             "are the topologies inferred from the thesis's words (ridecomfort.networks). Not a "
+             "thesis figure; the peaks and asymptotes are in the layouts' table.",
+             "Chapter 2", plots.layout_transmissibility(
+                 f, [("Smith's S1-S4", left), ("S5-S8 and Ning's device (S1 grey)", right)]))
+    cells = []
+    for name, desc, peak, fp, slope, level in rows:
+        asym = f"flat at {level:.2f} dB" if slope == 0 else f"{slope:+d} dB/decade"
+        cells.append([Cell(name, numeric=False), Cell(desc, numeric=False),
+                      Cell(f"{peak:.2f}"), Cell(f"{fp:.4f}"), Cell(asym, numeric=False)])
+    return Table("table-layouts", "The Fig. 2.13 isolator on Smith's layouts and Ning's device: "
+                 "transmissibility peak and high-frequency asymptote",
+                 ["layout", "network", "peak |X/X0| [dB]", "at [Hz]",
+                  "asymptote as f -> infinity"], cells,
+                 note=f"Values as in the figure (f_n = {fn:g} Hz). Peaks: each local maximum of "
+                      "the drawn curve refined by a bounded search; asymptotes from the "
+                      "network's Z(j omega) ~ a omega^q at 10^6-10^7 f_n: flat at a/(a + m) for "
+                      "q = 2 (an inerter path), else 20 (q - 2) dB/decade.")
 
 
 def _vehicle_figure(figs: _Figures, params=None):
@@ -1002,7 +1059,7 @@ def _build_into(out: Path, options: ReportOptions, t0: float) -> _Content:
     progress = _Progress(n_steps, options.progress)
     figs = _Figures(fig_dir)
     try:
-        progress.step("Chapter 2 figures", _chapter2, figs, road)
+        layout_table = progress.step("Chapter 2 figures", _chapter2, figs, road)
         progress.step("vehicle drawing", _vehicle_figure, figs)
         profile = None
         if td_ok:
@@ -1045,6 +1102,7 @@ def _build_into(out: Path, options: ReportOptions, t0: float) -> _Content:
         jform = j_form_table(list(results.values()))
         entries = sorted(figs.entries, key=lambda e: e.stem)   # thesis figure order
         tables = report_tables(comparisons, axles, jform)
+        tables.append(layout_table)
         tables.append(gravity_table)
         tables.append(figures_without_counterpart_table(entries, omitted))
         notes = notes_text(options, _time_domain_note(td_ok, options), verification_note, jform,

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
 
-from ... import iso2631, iso8608
+from ... import iso2631, iso8608, networks
 from ...frequency import evaluate, response_spectra
 from ...iso8608 import Road
 from ...vehicles.isolator import transmissibility as isolator_transmissibility
@@ -31,7 +31,9 @@ __all__ = [
     "NING_B1", "NING_B2", "NING_DAMPERS", "THESIS_BEST", "THESIS_PRINTED", "CASE_FIGURES",
     "RESPONSES", "CAB_RESPONSES", "SEAT_RESPONSES", "min_road_length", "weighting_data",
     "road_class_data", "road_band_data", "road_speed_data", "resonance_grid", "isolator_data",
-    "bode_terms", "equivalent_inertance", "profile_psd_data", "pair_rows", "configuration_model",
+    "bode_terms", "equivalent_inertance", "ning_inertance_data", "LAYOUT_ZETA", "LAYOUT_MU",
+    "LAYOUT_FN", "LAYOUT_SPRINGS", "layout_values", "layout_networks", "layout_transmissibility_data",
+    "transmissibility_peak", "high_frequency_asymptote", "layout_table_rows", "layout_eq8_difference", "profile_psd_data", "pair_rows", "configuration_model",
     "pair_spectra", "axle_position_table", "j_columns", "j_squared", "j_form_table", "best_pairs",
     "case4_best_text", "parameter_table", "parameters_sha256", "machine_description",
 ]
@@ -293,6 +295,226 @@ def equivalent_inertance(f, b1: float, b2: float, c: float) -> np.ndarray:
     """
     w = 2 * np.pi * np.asarray(f, dtype=float)
     return b1 + b2 * c**2 / (c**2 + b2**2 * w**2)
+
+
+def ning_inertance_data(f, b1: float, b2: float, dampers: Sequence[float]):
+    """Fig. 2.18 twice: Ning's device as a network (:func:`ridecomfort.networks.ning_device`,
+    :func:`ridecomfort.networks.equivalent_inertance`) and eq. 9 in closed form.
+
+    Parameters
+    ----------
+    f : array_like
+        Frequency [Hz].
+    b1 : float
+        Parallel inertance [kg].
+    b2 : float
+        Series inertance [kg].
+    dampers : sequence of float
+        Damping coefficients c of the series damper [N s/m].
+
+    Returns
+    -------
+    network : {c: ndarray [kg]}; eq9 : {c: ndarray [kg]}; max_relative_difference : float [-]
+    """
+    f = np.asarray(f, dtype=float)
+    omega = 2 * np.pi * f
+    net = {c: networks.equivalent_inertance(networks.ning_device(b1, b2, c), omega)
+           for c in dampers}
+    eq9 = {c: equivalent_inertance(f, b1, b2, c) for c in dampers}
+    diff = max(float(np.max(np.abs(net[c] - eq9[c]) / np.abs(eq9[c]))) for c in dampers)
+    return net, eq9, diff
+
+
+#: The isolator of Fig. 2.13 (eq. 8: zeta = 0.001, mu = b/m = 0.5) made dimensional for Smith's
+#: layouts: m = 1 kg and k = m (2 pi f_n)^2 with f_n = LAYOUT_FN, so f [Hz] reads as Omega.
+LAYOUT_ZETA = 0.001      # [-]
+LAYOUT_MU = 0.5          # [-]
+LAYOUT_FN = 1.0          # [Hz]
+#: The layouts' extra springs as multiples of k (the thesis gives none): k1 = k, k2 = 2 k (so that
+#: S6, S8 differ from S5, S7), k3 = 10 k.
+LAYOUT_SPRINGS = {"k1": 1.0, "k2": 2.0, "k3": 10.0}
+
+
+def layout_values(m: float = 1.0, zeta: float = LAYOUT_ZETA, mu: float = LAYOUT_MU,
+                  fn: float = LAYOUT_FN, springs=None) -> dict:
+    """The isolator's values for Smith's layouts and Ning's device (eq. 8's zeta and mu).
+
+    k = m (2 pi fn)^2, c = 2 zeta sqrt(m k) (eq. 8's zeta), b = mu m; k1, k2, k3 = the
+    multiples ``springs`` of k. Ning's device: b1 = b2 = b/2 (b1 + b2 = b, the locked inertance)
+    and its damper c_n = b2 omega_n, the corner of eq. 9 at the natural frequency.
+
+    Parameters
+    ----------
+    m : float
+        Isolated mass [kg].
+    zeta : float
+        Damping ratio [-].
+    mu : float
+        Inertance-mass ratio b/m [-].
+    fn : float
+        Undamped natural frequency sqrt(k/m) / (2 pi) [Hz].
+    springs : mapping of str to float, optional
+        k1, k2, k3 as multiples of k [-] (default :data:`LAYOUT_SPRINGS`).
+    """
+    springs = LAYOUT_SPRINGS if springs is None else springs
+    wn = 2 * np.pi * fn
+    k = m * wn ** 2
+    v = {"m": m, "k": k, "c": 2 * zeta * np.sqrt(m * k), "b": mu * m}
+    v.update({name: factor * k for name, factor in springs.items()})
+    v.update(b1=v["b"] / 2, b2=v["b"] / 2)
+    v["c_n"] = v["b2"] * wn
+    return v
+
+
+def layout_networks(values: dict) -> dict:
+    """Smith's layouts S1-S8 and Ning's device (beside the spring k and damper c) with numbers.
+
+    Parameters
+    ----------
+    values : dict
+        Of :func:`layout_values` (SI: N/m, N s/m, kg).
+    """
+    v = values
+    out = {name: networks.smith_layout(name, **{p: v[p] for p in ("k", "c", "b", "k1", "k2",
+                                                                  "k3")})
+           for name in networks.SMITH_LAYOUTS}
+    out["Ning"] = networks.Parallel(networks.Spring(v["k"]), networks.Damper(v["c"]),
+                                    networks.ning_device(v["b1"], v["b2"], v["c_n"]))
+    return out
+
+
+def layout_transmissibility_data(values: dict | None = None, f=None):
+    """|X/X0| of the isolator mass on each of Smith's layouts and on Ning's device.
+
+    Parameters
+    ----------
+    values : dict, optional
+        Of :func:`layout_values` (default: its defaults).
+    f : array_like, optional
+        Frequency [Hz] (default 0.1-10 f_n, 1500 log-spaced points; peaks are refined).
+
+    Returns
+    -------
+    f : ndarray [Hz]; curves : {name: complex ndarray [-]}; values : dict
+    """
+    values = layout_values() if values is None else values
+    fn = np.sqrt(values["k"] / values["m"]) / (2 * np.pi)
+    f = np.geomspace(0.1 * fn, 10 * fn, 1500) if f is None else np.asarray(f, dtype=float)
+    curves = {name: networks.transmissibility(net, values["m"], 2 * np.pi * f)
+              for name, net in layout_networks(values).items()}
+    return f, curves, values
+
+
+def transmissibility_peak(network, m: float, f, magnitude) -> tuple[float, float]:
+    """The highest peak of |X/X0|: each local maximum of ``magnitude`` on the grid ``f``
+    refined between its neighbours (bounded scalar search), the highest kept.
+
+    Parameters
+    ----------
+    network : str or network
+        The network (:mod:`ridecomfort.networks`).
+    m : float
+        Isolated mass [kg].
+    f : array_like
+        Frequency grid [Hz] the magnitude was computed on.
+    magnitude : array_like
+        |X/X0| [-] on ``f``.
+
+    Returns
+    -------
+    peak : float [dB]; frequency : float [Hz]
+    """
+    from scipy.optimize import minimize_scalar
+
+    f = np.asarray(f, dtype=float)
+    a = np.asarray(magnitude, dtype=float)
+    inner = np.flatnonzero((a[1:-1] >= a[:-2]) & (a[1:-1] >= a[2:])) + 1
+    best = (float(a[np.argmax(a)]), float(f[np.argmax(a)]))
+    for i in inner:
+        res = minimize_scalar(
+            lambda lf: -abs(networks.transmissibility(network, m, 2 * np.pi * np.exp(lf))),
+            bounds=(np.log(f[i - 1]), np.log(f[i + 1])), method="bounded",
+            options={"xatol": 1e-10})
+        if -res.fun > best[0]:
+            best = (float(-res.fun), float(np.exp(res.x)))
+    return 20 * np.log10(best[0]), best[1]
+
+
+def high_frequency_asymptote(network, m: float, fn: float) -> tuple[int, float]:
+    """The slope [dB/decade] and level of |X/X0| as omega -> infinity.
+
+    Z(j omega) ~ a omega^q at high frequency (q = 0 spring-like, 1 damper-like, 2
+    inerter-like), read from Z at 10^6 and 10^7 f_n: then |X/X0| -> a/(a + m), flat, for q = 2,
+    and |X/X0| ~ (a/m) omega^(q-2), a slope of 20 (q - 2) dB/decade, otherwise.
+
+    Parameters
+    ----------
+    network : str or network
+        The network (:mod:`ridecomfort.networks`).
+    m : float
+        Isolated mass [kg].
+    fn : float
+        Natural frequency [Hz] the decades are counted from.
+
+    Returns
+    -------
+    slope : int [dB/decade]; level : float, the flat level [dB] for slope 0 (else nan)
+    """
+    w = 2 * np.pi * fn * np.array([1e6, 1e7])
+    z = np.abs(networks.dynamic_stiffness(network, 1j * w))
+    q = float(np.log10(z[1] / z[0]))
+    if abs(q - round(q)) > 1e-3:
+        raise ValueError(f"{network}: no power-law asymptote (Z ~ omega^{q:.4f})")
+    q = int(round(q))
+    if q >= 2:
+        a = z[1] / w[1] ** 2
+        return 0, float(20 * np.log10(a / (a + m)))
+    return 20 * (q - 2), float("nan")
+
+
+def layout_table_rows(f, curves: dict, values: dict) -> list[tuple]:
+    """Per layout: (name, description, peak [dB], its frequency [Hz], slope [dB/decade], flat
+    level [dB] or nan) for the table beside the layouts' transmissibility figure.
+
+    Parameters
+    ----------
+    f : array_like
+        Frequency grid [Hz] of ``curves``.
+    curves : dict
+        Of :func:`layout_transmissibility_data`: name to complex X/X0 [-].
+    values : dict
+        Of :func:`layout_values` (SI).
+    """
+    nets = layout_networks(values)
+    fn = np.sqrt(values["k"] / values["m"]) / (2 * np.pi)
+    rows = []
+    for name, t in curves.items():
+        desc = (networks.SMITH_LAYOUTS[name][1] if name in networks.SMITH_LAYOUTS
+                else "Ning's device beside k and c")
+        peak, fp = transmissibility_peak(nets[name], values["m"], f, np.abs(t))
+        slope, level = high_frequency_asymptote(nets[name], values["m"], fn)
+        rows.append((name, desc, peak, fp, slope, level))
+    return rows
+
+
+def layout_eq8_difference(f, curves: dict, values: dict) -> float:
+    """Largest relative difference [-] between the S3 curve (network model) and eq. 8 with the
+    same zeta and mu (the parallel inerter of Fig. 2.13).
+
+    Parameters
+    ----------
+    f : array_like
+        Frequency grid [Hz] of ``curves``.
+    curves : dict
+        Of :func:`layout_transmissibility_data`.
+    values : dict
+        Of :func:`layout_values` (SI).
+    """
+    m, k = values["m"], values["k"]
+    omega_ratio = 2 * np.pi * np.asarray(f, dtype=float) / np.sqrt(k / m)
+    eq8 = isolator_transmissibility(omega_ratio, values["c"] / (2 * np.sqrt(m * k)),
+                                    values["b"] / m)
+    return float(np.max(np.abs(curves["S3"] - eq8) / np.abs(eq8)))
 
 
 def profile_psd_data(profile, road: Road):
