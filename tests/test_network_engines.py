@@ -1,0 +1,145 @@
+"""Network elements through every frequency engine (issue 14's acceptance).
+
+The reference is written here without the engines' realisation of a network: the vehicle's
+body-coordinate matrices with the network element left out, plus the element's dynamic
+stiffness Z(jw) (networks.dynamic_stiffness, the series-parallel recursion) as Z a a^T, solved
+densely at every frequency. The engines instead carry the network's internal nodes as DOFs
+(second-order, velocity-only or first-order states, :mod:`ridecomfort.state_space`).
+"""
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+import ridecomfort as rc
+from ridecomfort import frequency, iso2631, networks
+from ridecomfort.errors import RideComfortError, UnstableModelError
+from ridecomfort.spectra import road_phasors
+from ridecomfort.vehicles import load
+
+MAXWELL = "parallel(spring(20000), series(spring(40000), damper(2000)))"
+NING = "parallel(spring(20000), damper(1500), inerter(10), series(inerter(40), damper(800)))"
+SEAT_S4 = "parallel(spring(7961.6), damper(788), series(damper(500), inerter(60)))"
+
+CASES = {
+    "quarter car, Maxwell suspension": ("quarter_car", {"suspension": MAXWELL}),
+    "quarter car, Ning's device": ("quarter_car", {"suspension": NING}),
+    "quarter car, damped tyre and S4": (
+        "quarter_car", {"tyre": "parallel(spring(200000), damper(300))",
+                        "suspension": "parallel(spring(20000), series(damper(1500), inerter(50)))"}),
+    "truck, series inerter at the seat": ("tractor_semitrailer", {"seat vertical": SEAT_S4}),
+}
+
+
+def _model(case):
+    name, nets = CASES[case]
+    return load(name).with_networks(nets).model()
+
+
+def _coefficients(model, mapping, names):
+    row = np.zeros(len(names))
+    for n, v in mapping.items():
+        row[names.index(n)] = v
+    return row
+
+
+def dense_reference(model, f, speed):
+    """Output FRFs [m/m, N/m] of ``model`` with each network element as Z(jw) a a^T on the body
+    coordinates (no internal nodes), solved densely at each frequency ``f`` [Hz]."""
+    links = {t.link_name(pair) for t in model.networks for pair, *_ in t.links}
+    body = tuple(d for d in model.dofs if d not in model.internal_dofs)
+    plain = replace(model, dofs=body, networks=(),
+                    struts=tuple(s for s in model.struts if s.name not in links))
+    mats = plain.matrices()
+    inputs = [r.name for r in model.road_inputs]
+    Cq, Cu = plain.output_matrices()
+    E = road_phasors(model, f, speed)                                     # (nf, m)
+    w = 2 * np.pi * np.asarray(f)
+    terms = [(t, _coefficients(model, t.dofs, list(body)), _coefficients(model, t.road, inputs),
+              networks.dynamic_stiffness(t.text, 1j * w)) for t in model.networks]
+    n, m = len(body), len(inputs)
+    M, C, K = (np.reshape(x, (-1, n, n))[0] for x in (mats.M, mats.C, mats.K))
+    Kf, Cf, Mf = (np.reshape(x, (-1, n, m))[0] for x in (mats.Kf, mats.Cf, mats.Mf))
+    D = K + 1j * w[:, None, None] * C - w[:, None, None] ** 2 * M         # (nf, n, n)
+    F = Kf + 1j * w[:, None, None] * Cf - w[:, None, None] ** 2 * Mf      # (nf, n, m)
+    for _, a, g, z in terms:                          # element force -Z d on d = a.q + g.u
+        D = D + z[:, None, None] * np.outer(a, a)
+        F = F - z[:, None, None] * np.outer(a, g)
+    q = np.linalg.solve(D, (F @ E[:, :, None]))[..., 0]                  # (nf, n)
+    out = q @ Cq.T + E @ Cu.T
+    by_name = {t.name: (a, g, z) for t, a, g, z in terms}
+    struts = {s.name: s for s in plain.struts}
+    for j, o in enumerate(model.outputs):
+        if o.kind != "force":
+            continue
+        if o.element in by_name:
+            out[:, j] *= by_name[o.element][2]
+        else:
+            s = struts[o.element]
+            out[:, j] *= s.k + 1j * w * s.c - w ** 2 * s.b
+    return out
+
+
+F_CHECK = np.geomspace(0.05, 200.0, 400)
+F_DENSE = np.geomspace(0.5, 80.0, 60001)        # the Wk band, for dense trapezoid sums
+ROAD = rc.Road.iso("A")
+
+
+@pytest.mark.parametrize("case", CASES)
+@pytest.mark.parametrize("engine", ["direct", "modal"])
+def test_frf_of_every_engine_is_the_dense_solve_of_z(case, engine):
+    model = _model(case)
+    assert model.networks
+    speed = 60 / 3.6
+    ref = dense_reference(model, F_CHECK, speed)
+    got = frequency.frf(model, F_CHECK, speed, engine=engine)
+    scale = np.max(np.abs(ref), axis=0)              # per output: relative to its peak
+    err = np.max(np.abs(got - ref) / scale)
+    assert err <= 1e-9, (case, engine, err)
+
+
+def _dense_wrms(model, ref_frf, f, speed, road, output, weighting):
+    w = 2 * np.pi * f
+    a = -(w ** 2) * ref_frf[:, model.output_names.index(output)]
+    S = np.abs(a * iso2631.weighting(weighting).magnitude(f)) ** 2 * road.temporal_psd(f, speed)
+    return np.sqrt(np.sum(0.5 * (S[1:] + S[:-1]) * np.diff(f)))
+
+
+@pytest.mark.parametrize("case,output,weighting,metric", [
+    ("quarter car, Maxwell suspension", "body_vertical", "Wk", "body_vertical_wrms"),
+    ("quarter car, Ning's device", "body_vertical", "Wk", "body_vertical_wrms"),
+    ("quarter car, damped tyre and S4", "body_vertical", "Wk", "body_vertical_wrms"),
+    ("truck, series inerter at the seat", "seat_vertical", "Wk", "seat_vertical_wrms"),
+])
+def test_evaluate_in_every_engine_is_the_dense_sum(case, output, weighting, metric):
+    """The ride metric (ISO 2631-1 weighted RMS over 0.5-80 Hz) of evaluate's modal, direct and
+    update engines against a dense trapezoid sum of the reference FRF, to 1e-6."""
+    model, speed, road = _model(case), 60 / 3.6, ROAD
+    assert metric in [spec.name for spec in model.metrics]
+    f = F_DENSE
+    dense = _dense_wrms(model, dense_reference(model, f, speed), f, speed, road, output,
+                        weighting)
+    for engine in ("modal", "direct", "update"):
+        ev = rc.evaluate(model, speed, road, engine=engine, tol=1e-9)
+        assert float(np.ravel(ev.metrics[metric])[0]) == pytest.approx(dense, rel=1e-6), engine
+
+
+def test_update_engine_on_a_batch_of_network_parameters():
+    """A batch over the inertance of a parametric series inerter (S4): the update engine takes
+    every configuration as a rank-r update of the base (the network's links are struts) and
+    agrees with the dense sum of each configuration."""
+    net = {"suspension": "parallel(spring(k_s), series(damper(c_s), inerter(b_s)))"}
+    vehicle = load("quarter_car").with_networks(net)
+    b = np.array([20.0, 50.0, 80.0])
+    batch = vehicle.model(b_s=b)
+    speed = 60 / 3.6
+    ev = rc.evaluate(batch, speed, ROAD, engine="update", tol=1e-9)
+    assert ev.details["modified"].all()
+    for i, bi in enumerate(b):
+        one = load("quarter_car").with_networks(
+            {"suspension": f"parallel(spring(20000), series(damper(1500), inerter({bi})))"}).model()
+        dense = _dense_wrms(one, dense_reference(one, F_DENSE, speed), F_DENSE, speed, ROAD,
+                            "body_vertical", "Wk")
+        assert ev.metrics["body_vertical_wrms"][i] == pytest.approx(dense, rel=1e-6), bi
