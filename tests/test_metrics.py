@@ -161,15 +161,17 @@ def test_force_outputs_in_terms_or_without_their_strut_are_refused():
         evaluate(replace(model, outputs=outputs), V, ROAD)
 
 
-def test_time_engine_force_outputs_agree_with_the_frequency_engine():
-    """2 km of class B at 90 km/h (seed 3), c_t = 0 (tyre damping to the road is road-rate
-    forcing, which the time engine refuses). The road's harmonics have deterministic amplitudes,
+@pytest.mark.parametrize("c_t", [0.0, P["c_t"]])
+def test_time_engine_force_outputs_agree_with_the_frequency_engine(c_t):
+    """2 km of class B at 90 km/h (seed 3), without and with tyre damping (road-rate forcing:
+    the time engine's state carries it, x~ = x - B_1 u; the damped tyre's load takes the road's
+    slope on each step). The road's harmonics have deterministic amplitudes,
     so the record's mean squares are the PSD's band integrals to the rectangle rule; the start at
     static equilibrium and ~80 s of record leave the measured ratios within 1 %; 2.5 % as for the
     truck (test_timedomain). The suspension force carries b_s d'', so the inerter's term is
     checked too; the explicit band 0.5-20 Hz is the band-passed record's."""
     from dataclasses import replace
-    model = quarter_car(band=(0.5, 20.0), c_t=0.0)
+    model = quarter_car(band=(0.5, 20.0), c_t=c_t)
     model = replace(model, metrics=model.metrics + (MetricSpec(
         "body_band_wrms", "body", 2, "Wk", (0.5, 20.0), "m/s^2", "body Wk, 0.5-20 Hz"),))
     freq = evaluate(model, V, ROAD)
@@ -187,9 +189,15 @@ def test_time_engine_force_outputs_agree_with_the_frequency_engine():
     np.testing.assert_allclose(sim.outputs["suspension_force"], -P["m_s"] * body_acc,
                                rtol=0, atol=1e-9 * P["m_s"] * np.max(np.abs(body_acc)))
     road = sim.inputs[:, 0]
-    np.testing.assert_allclose(sim.outputs["tyre_load"],
-                               P["k_t"] * (_wheel(sim) - road),
-                               rtol=1e-9, atol=1e-9 * P["k_t"] * np.max(np.abs(road)))
+    rate = np.concatenate([[0.0], np.diff(road)]) * (1000.0 / 1.0)   # the step's slope, fs = 1 kHz
+    wheel = _wheel(sim)
+    if c_t:      # the wheel's velocity is not an output: the load is checked through its spring
+        spring = sim.outputs["tyre_load"] - c_t * (np.gradient(wheel, sim.t) - rate)
+        assert np.max(np.abs(spring - P["k_t"] * (wheel - road))) < 0.05 * np.std(
+            sim.outputs["tyre_load"])
+    else:
+        np.testing.assert_allclose(sim.outputs["tyre_load"], P["k_t"] * (wheel - road),
+                                   rtol=1e-9, atol=1e-9 * P["k_t"] * np.max(np.abs(road)))
     # the streamed run gives the same metrics as the whole record
     run = timedomain.simulate_road(model, synthesize_profile(ROAD, 2000.0, seed=3), V)
     for name in names:
@@ -211,5 +219,8 @@ def test_time_engine_refuses_what_it_cannot_compute_in_one_line():
         timedomain.evaluate_simulation(weighted, timedomain.simulate(
             model, synthesize_profile(ROAD, 100.0, seed=1), V))
     assert "\n" not in str(exc.value)
-    with pytest.raises(RideComfortError, match="road-rate|road's rate"):
-        timedomain.simulate(quarter_car(), synthesize_profile(ROAD, 100.0, seed=1), V)
+    road_inerter = replace(model, struts=tuple(
+        replace(s, b=2.0) if s.name == "tyre" else s for s in model.struts))
+    with pytest.raises(RideComfortError, match="road's acceleration") as exc:
+        timedomain.simulate(road_inerter, synthesize_profile(ROAD, 100.0, seed=1), V)
+    assert "\n" not in str(exc.value)

@@ -27,7 +27,7 @@ CASES = {
     "quarter car, Maxwell suspension": ("quarter_car", {"suspension": MAXWELL}),
     "quarter car, Ning's device": ("quarter_car", {"suspension": NING}),
     "quarter car, damped tyre and S4": (
-        "quarter_car", {"tyre": "parallel(spring(200000), damper(300))",
+        "quarter_car", {"tyre": "parallel(spring(200000), damper(2000))",
                         "suspension": "parallel(spring(20000), series(damper(1500), inerter(50)))"}),
     "truck, series inerter at the seat": ("tractor_semitrailer", {"seat vertical": SEAT_S4}),
 }
@@ -143,3 +143,31 @@ def test_update_engine_on_a_batch_of_network_parameters():
         dense = _dense_wrms(one, dense_reference(one, F_DENSE, speed), F_DENSE, speed, ROAD,
                             "body_vertical", "Wk")
         assert ev.metrics["body_vertical_wrms"][i] == pytest.approx(dense, rel=1e-6), bi
+
+
+@pytest.mark.parametrize("case", ["quarter car, Maxwell suspension", "quarter car, Ning's device",
+                                  "quarter car, damped tyre and S4",
+                                  "truck, series inerter at the seat"])
+def test_simulate_agrees_with_evaluate_over_20_km(case):
+    """The time engine (exact first-order-hold discretisation of the network's first-order
+    form, :func:`ridecomfort.state_space.smooth_input_system`) over 20 km of class A at
+    60 km/h against the frequency engine: every metric within 2 % (weighted signals
+    band-passed to 0.5-80 Hz, as ``simulate --compare``). A damped tyre's load has a damper
+    force c (z_u' - u') that is white up to the road's top frequency (c^2 w^2 times a road PSD
+    ~ w^-2), so it needs the road sampled finely: 0.01 m (the load's ratio is 0.90 at the
+    default 0.05 m, 0.966 at 0.02 m, 0.992 at 0.01 m: the linear interpolation's slope loses
+    the top of the band)."""
+    from ridecomfort.iso8608_stream import StreamedProfile
+    from ridecomfort.metrics import COMFORT_BAND
+    from ridecomfort.timedomain import frequency_reference, simulate_road
+
+    model, speed = _model(case), 60 / 3.6
+    ev = frequency_reference(model, speed, ROAD)
+    spacing = 0.01 if "tyre" in case else 0.05
+    run = simulate_road(model, StreamedProfile(ROAD, 20000.0, spacing, seed=1), speed,
+                        band=COMFORT_BAND, record_s=0.0)
+    got = run.banded.metrics
+    compared = [k for k in ev.metrics if k in got]
+    assert len(compared) >= 3
+    for k in compared:
+        assert got[k] == pytest.approx(ev.metrics[k], rel=0.02), k

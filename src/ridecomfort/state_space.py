@@ -33,7 +33,7 @@ import numpy as np
 from .errors import UnstableModelError
 
 __all__ = ["SECOND", "VELOCITY", "FIRST", "STATIC", "node_kinds", "FirstOrderSystem",
-           "first_order_system"]
+           "first_order_system", "SmoothInputSystem", "smooth_input_system"]
 
 SECOND, VELOCITY, FIRST, STATIC = 0, 1, 2, 3
 _KIND_NAMES = {SECOND: "second-order", VELOCITY: "velocity-only", FIRST: "first-order",
@@ -95,6 +95,14 @@ class FirstOrderSystem:
         Output feedthrough of u [-], (b, n_out, m) (a static node's share).
     positions : int
         Number of position states q_2 at the start of x (velocities follow).
+    Q, Qu : ndarray
+        Every DOF's position q = Q x + Qu u [m or rad per state unit, per m of road], (b, n,
+        ns) and (b, n, m); zero rows for a velocity-only node (no position state).
+    Qv : ndarray
+        Every massive DOF's velocity q' = Qv x [-], (b, n, ns); zero rows for first-order and
+        static nodes (their velocity is the derivative of their position).
+    kinds : ndarray of int
+        Every DOF's kind (SECOND, VELOCITY, FIRST, STATIC), (n,).
     """
 
     A: np.ndarray
@@ -102,6 +110,10 @@ class FirstOrderSystem:
     Cx: np.ndarray
     Cu: np.ndarray
     positions: int
+    Q: np.ndarray | None = None
+    Qu: np.ndarray | None = None
+    Qv: np.ndarray | None = None
+    kinds: np.ndarray | None = None
 
 
 def _solve_or_refuse(X, Y, model, what: str):
@@ -141,6 +153,8 @@ def first_order_system(model, mats, kinds: np.ndarray, Cq: np.ndarray, Cu: np.nd
     kind[_internal_index(model)] = kinds
     sets = {k: np.flatnonzero(kind == k) for k in (SECOND, VELOCITY, FIRST, STATIC)}
     keep = np.flatnonzero(kind != STATIC)
+    full_kind = kind.copy()
+    Xr = Xu = None
     M, C, K = mats.M, mats.C, mats.K
     Kf, Cf, Mf = mats.Kf, mats.Cf, mats.Mf
     Cq_b = np.broadcast_to(Cq, (b,) + Cq.shape)
@@ -227,4 +241,77 @@ def first_order_system(model, mats, kinds: np.ndarray, Cq: np.ndarray, Cu: np.nd
     Cx = np.zeros((b, Cq.shape[0], ns))
     Cx[:, :, :n2] = Cq_b[:, :, :n2]
     Cx[:, :, n2 + nm:] = Cq_b[:, :, nm:]
-    return FirstOrderSystem(A, tuple(B), Cx, Cu_b, n2)
+    # every DOF's position and (massive ones') velocity on the state
+    Q = np.zeros((b, n, ns))
+    Qu = np.zeros((b, n, m_in))
+    Qv = np.zeros((b, n, ns))
+    Q[:, keep[two], :n2] = T
+    Q[:, keep[fo], n2 + nm + np.arange(fo.size)] = 1.0
+    Qv[:, keep[two], n2:n2 + n2] = T
+    Qv[:, keep[vel], n2 + n2 + np.arange(vel.size)] = 1.0
+    if s.size:                                     # q_s = Xu u - Xr q_kept
+        Q[:, s] = -Xr @ Q[:, keep]
+        Qu[:, s] = Xu
+    return FirstOrderSystem(A, tuple(B), Cx, Cu_b, n2, Q, Qu, Qv, full_kind)
+
+
+@dataclass(frozen=True)
+class SmoothInputSystem:
+    """x~' = A x~ + B u with x = x~ + P u: a :class:`FirstOrderSystem` without road rates.
+
+    With x' = A x + B_0 u + B_1 u' (no B_2: no inerter to the road), the state x~ = x - B_1 u
+    obeys x~' = A x~ + (B_0 + A B_1) u, exactly: the road's rate no longer enters, so a
+    first-order-hold discretisation of u is exact for a piecewise-linear road.
+
+    Attributes
+    ----------
+    A : ndarray
+        State matrix [1/s], (ns, ns).
+    B : ndarray
+        Input matrix [state unit / s per m], (ns, m).
+    P : ndarray
+        x = x~ + P u [state unit per m], (ns, m).
+    system : FirstOrderSystem
+        The system it came from (one configuration, batch of 1).
+    """
+
+    A: np.ndarray
+    B: np.ndarray
+    P: np.ndarray
+    system: FirstOrderSystem
+
+
+def smooth_input_system(model, mats) -> SmoothInputSystem:
+    """The first-order form of one configuration with the road's rate moved into the state.
+
+    Parameters
+    ----------
+    model : LinearModel
+        One configuration (no batch).
+    mats : Matrices
+        Its matrices [kg, N s/m, N/m; N/m, N s/m, kg per m of road], (n, n) and (n, m).
+
+    Returns
+    -------
+    SmoothInputSystem
+
+    Raises
+    ------
+    UnstableModelError
+        If an inerter acts on a road input (Mf != 0): its force follows the road's
+        acceleration, impulses for a sampled road.
+    """
+    from .model import Matrices
+
+    flat = Matrices(*(np.reshape(x, (1,) + np.shape(x)[-2:]) for x in
+                      (mats.M, mats.C, mats.K, mats.Kf, mats.Cf, mats.Mf)))
+    kinds = node_kinds(model, flat.M, flat.C, flat.K)[0]
+    Cq, Cu = model.output_matrices()
+    fos = first_order_system(model, flat, kinds, Cq, Cu)
+    A, (B0, B1, B2) = fos.A[0], (b[0] for b in fos.B)
+    if np.any(B2):
+        raise UnstableModelError(
+            f"{model.name}: an inerter on a road input forces the vehicle through the road's "
+            "acceleration, a train of impulses for a sampled road; the time-domain run cannot "
+            "take it (use 'ridecomfort evaluate')")
+    return SmoothInputSystem(A, B0 + A @ B1, B1, fos)

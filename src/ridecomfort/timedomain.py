@@ -8,9 +8,13 @@ Every axle meets the same profile, the axle l_n behind the first one tau_n = l_n
 with the first axle starting at x_f(0) = x0 + max l_n, so that the last axle is on the profile
 from t = 0 and the run ends when the first axle reaches the profile's end.
 
-The state space x' = A x + B u, y = C x + D u of :meth:`LinearModel.state_space` (x = (q, q'),
-thesis eq. 50-55) is discretised exactly for an input that is linear between samples
-(first-order hold, as ``scipy.signal.lsim`` does): one matrix exponential of the augmented matrix
+The state space is :func:`ridecomfort.state_space.smooth_input_system`'s: x = (q, q') for an
+ordinary model (thesis eq. 50-55); a network element's internal nodes add second-order,
+velocity-only or first-order states (:mod:`ridecomfort.state_space`), and a tyre with damping
+(road-rate forcing Cf u') is carried exactly by the state x~ = x - B_1 u, which obeys
+x~' = A x~ + B u with B = B_0 + A B_1. It is discretised exactly for an input that is linear
+between samples (first-order hold, as ``scipy.signal.lsim`` does): one matrix exponential of the
+augmented matrix
 
     expm([[A h, B h, 0], [0, 0, I], [0, 0, 0]])
 
@@ -28,11 +32,11 @@ there is no start-up transient from the vehicle settling. K is singular (x_tr is
 rigid-body coordinate); ``LinearModel.validate`` guarantees the road does not force that free
 mode, so the least-squares (minimum-norm) solution is an exact equilibrium, which is checked.
 
-Accelerations of position outputs are exact: y'' = C x'' = C A x' = C A^2 x + C A B u (C B = 0
-because outputs depend on positions only), not finite differences. A strut's force (an output of
-``kind="force"``, e.g. the dynamic tyre load) is exact likewise: F = k d + c d' + b d'' with
-d = Cq q + Cu u, d' = Cq q', d'' = Cq q'' = [0, Cq] (A x + B u) (a strut with c or b on a road
-input forces the model through the road's rate, which this state space refuses anyway).
+Outputs are exact readouts of the state, the road heights and the road's slope on each step
+(:mod:`ridecomfort.time_readout`): accelerations of position outputs from the state equation
+(y'' = C A^2 x + ..., not finite differences), a strut's force F = k d + c d' + b d'' and a
+network element's force summed over the links at its terminal. An inerter on a road input is
+refused (its force follows the road's acceleration, impulses for a sampled road).
 
 What a metric means (band, weighting, terms, reduction, vector sums) is
 :mod:`ridecomfort.metrics`'s, as for the frequency engine.
@@ -50,7 +54,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import iso8608, metrics as metric_defs
+from . import iso8608, metrics as metric_defs, state_space, time_readout
 from .errors import RideComfortError, positive_number
 from .iso8608 import RoadProfile
 from .model import LinearModel
@@ -421,36 +425,30 @@ def simulate_blocks(model: LinearModel, profile, speed: float, fs: float = DEFAU
     speed = iso8608.check_speed(speed)
     fs = _check_fs(fs)
     names = _check_single(model, outputs)
-    road_rate = model.matrices()
-    if np.any(road_rate.Cf) or np.any(road_rate.Mf):
-        raise RideComfortError(f"{model.name}: a tyre with damping or inertance forces the "
-                               "vehicle through the road's rate, which the time-domain run "
-                               "cannot take yet; set the tyres' c and b to 0 (--set NAME=0) "
-                               "or use 'ridecomfort evaluate'")
-    try:
-        A, B, C, D = model.state_space()
-    except ValueError as exc:
-        raise RideComfortError(f"{model.name}: {exc}") from None
-    lags, x_start, nt = run_plan(model, profile, speed, fs)
-    n = model.n_dofs
     mats = model.validate()
-    Phi, G0, G1 = discretize_foh(A, B, 1.0 / fs)
-    rows = [model.output_names.index(nm) for nm in names]
+    sis = state_space.smooth_input_system(model, mats)
+    lags, x_start, nt = run_plan(model, profile, speed, fs)
+    Phi, G0, G1 = discretize_foh(sis.A, sis.B, 1.0 / fs)
+    readouts = time_readout.output_rows(model, names, sis)
     # Accelerations of positions (and of the angles a metric takes the acceleration of, e.g. a
-    # weighted pitch) that do not contain the road height itself (D u'' would be a train of
+    # weighted pitch) that do not contain the road height itself (its u'' would be a train of
     # impulses for a piecewise-linear road).
     angles = {o for m in model.metrics for o, d in ((m.output, m.derivative),
                                                      *((t[0], t[1]) for t in m.terms)) if d == 2}
-    acc_names = [nm for nm in names
-                 if (model.output(nm).kind == "position"
-                     or (model.output(nm).kind == "angle" and nm in angles))
-                 and not np.any(D[model.output_names.index(nm)])]
-    ra = [model.output_names.index(nm) for nm in acc_names]
-    CA = C[ra] @ A
-    Cr, Dr = _force_rows(model, names, C[rows], D[rows], A, B)
-    # one output map for positions/deflections/forces and accelerations: y = Cy x + Dy u
-    Cy = np.vstack([Cr, CA @ A])
-    Dy = np.vstack([Dr, CA @ B])
+    Cu = model.output_matrices()[1]
+    acc_names, acc = [], []
+    for nm, r in zip(names, readouts):
+        o = model.output(nm)
+        if not (o.kind == "position" or (o.kind == "angle" and nm in angles)) \
+                or np.any(Cu[model.output_names.index(nm)]):
+            continue
+        what = f"the acceleration of {nm}"
+        acc_names.append(nm)
+        acc.append(time_readout.derivative(time_readout.derivative(r, sis, what), sis, what))
+    # one output map for positions/deflections/forces and accelerations:
+    # y = Cy x~ + Dy u + Dy1 u' (u' the slope of the step ending at the sample)
+    Cy, Dy, Dy1 = (np.array([r[i] for r in (*readouts, *acc)]).reshape(
+        len(readouts) + len(acc), -1) for i in range(3))
     road = _ProfileWindow(_pieces(profile))
 
     def heights(k0, k1):
@@ -465,7 +463,10 @@ def simulate_blocks(model: LinearModel, profile, speed: float, fs: float = DEFAU
 
     def run():
         t, x_front, u = heights(0, 1)
-        x_last = np.concatenate([equilibrium(mats.K, mats.Kf, u[0], model.name), np.zeros(n)])
+        q0 = equilibrium(mats.K, mats.Kf, u[0], model.name)     # at rest: u' = 0 before t = 0
+        fos = sis.system
+        x_last = np.linalg.lstsq(fos.Q[0], q0 - fos.Qu[0] @ u[0], rcond=None)[0]
+        x_last = x_last - sis.P @ u[0]
         Y0 = (Cy @ x_last + Dy @ u[0])[None, :]
         u_last = u[0]
         for s in range(0, nt - 1, _CHUNK_STEPS):
@@ -474,7 +475,7 @@ def simulate_blocks(model: LinearModel, profile, speed: float, fs: float = DEFAU
             u_prev = np.vstack([u_last[None, :], ub[:-1]])
             forcing = u_prev @ G0.T + ub @ G1.T
             X = propagate(Phi, forcing, x_last)
-            Yb = X[1:] @ Cy.T + ub @ Dy.T
+            Yb = X[1:] @ Cy.T + ub @ Dy.T + ((ub - u_prev) * fs) @ Dy1.T
             x_last, u_last = X[-1], ub[-1]
             if s == 0:           # the first block starts at the equilibrium sample
                 tb, xb = np.concatenate([t, tb]), np.concatenate([x_front, xb])
@@ -484,27 +485,6 @@ def simulate_blocks(model: LinearModel, profile, speed: float, fs: float = DEFAU
     return run()
 
 
-def _force_rows(model: LinearModel, names, C: np.ndarray, D: np.ndarray, A, B):
-    """(C, D) output rows of ``names`` with each force output's row (its strut coordinate d)
-    replaced by its force F = k d + c d' + b d'' [N]: d' = [0, Cq] x and d'' = [0, Cq] (A x + B u)
-    with x = (q, q'); refused if c or b acts on a road input (F would need the road's rate)."""
-    forces = metric_defs.force_elements(model)
-    C, D = C.copy(), D.copy()
-    n = model.n_dofs
-    for i, nm in enumerate(names):
-        if nm not in forces:
-            continue
-        law = forces[nm]
-        k, c, b = float(law.k[0]), float(law.c[0]), float(law.b[0])
-        if (c or b) and np.any(D[i]):
-            raise RideComfortError(f"output {nm}: the force of a strut with damping or inertance "
-                                   "on a road input needs the road's rate; the time engine "
-                                   "cannot give it")
-        rate = np.concatenate([np.zeros(n), C[i, :n]])          # d' = [0, Cq] x
-        C[i], D[i] = k * C[i] + c * rate + b * (rate @ A), k * D[i] + b * (rate @ B)
-    return C, D
-
-
 def simulate(model: LinearModel, profile: RoadProfile, speed: float, fs: float = DEFAULT_FS,
              outputs=None) -> Simulation:
     """Drive ``model`` over ``profile`` at constant ``speed`` and record its outputs.
@@ -512,7 +492,8 @@ def simulate(model: LinearModel, profile: RoadProfile, speed: float, fs: float =
     Parameters
     ----------
     model : LinearModel
-        One configuration (no batch); no road-rate forcing (tyre damping, road inerters).
+        One configuration (no batch); tyre damping is taken, an inerter on a road input is
+        refused.
     profile : RoadProfile
         The road [m]; every axle is on it for the whole run.
     speed : float

@@ -22,6 +22,7 @@ from ..vehicles.tractor_semitrailer import tractor_semitrailer
 
 __all__ = [
     "non_negative_int", "positive_int", "fraction", "add_vehicle_options", "add_gravity_option",
+    "parse_networks",
     "add_road_options", "add_run_options", "parse_assignments", "chosen_vehicle",
     "vehicle_from_args", "vehicle_and_model", "dof_count", "vehicle_title",
     "speed_from_args", "road_from_args", "number_list", "to_jsonable", "strict_json", "print_json",
@@ -83,7 +84,8 @@ def fraction(text: str) -> float:
 
 
 def add_vehicle_options(p, gravity: bool = True, vehicle: bool = False) -> None:
-    """The vehicle group: --vehicle, --set, --params, --axle-positions (and --gravity).
+    """The vehicle group: --vehicle, --set, --network, --params, --axle-positions (and
+    --gravity).
 
     :func:`vehicle_from_args` builds the model from them.
 
@@ -107,6 +109,13 @@ def add_vehicle_options(p, gravity: bool = True, vehicle: bool = False) -> None:
                    help="override a parameter of the vehicle by name, in SI units "
                         "(e.g. --set b_cfz=300 for 300 kg); repeatable. "
                         "'ridecomfort parameters [--vehicle NAME]' lists them")
+    g.add_argument("--network", metavar='"ELEMENT=EXPR"', action="append", default=[],
+                   help="make an element or tyre a network of springs, dampers and inerters "
+                        "(values [N/m, N s/m, kg] or the vehicle's parameter names), e.g. "
+                        "--network \"seat vertical=parallel(spring(k_sz), series(damper(c_sz), "
+                        "inerter(b_sz)))\" (Smith's series inerter S4); the forms are "
+                        "spring(x), damper(x), inerter(x), parallel(...), series(...); "
+                        "repeatable, one per element")
     g.add_argument("--params", metavar="FILE.toml",
                    help="TOML file of parameter overrides (NAME = value, or the layout of "
                         "'ridecomfort parameters --toml'); --set wins over it")
@@ -227,6 +236,29 @@ def add_run_options(p, length_m: float, length_help: str, title: str = "road pro
     return g
 
 
+def parse_networks(items) -> dict:
+    """``{ELEMENT: network text}`` of the --network items (``ELEMENT=EXPR``, split at the first
+    ``=``); one line naming a malformed or repeated one. The texts are parsed by
+    :meth:`Vehicle.with_networks`.
+
+    Parameters
+    ----------
+    items : list of str
+        The --network values as typed.
+    """
+    out = {}
+    for item in items or ():
+        name, sep, text = item.partition("=")
+        name = name.strip()
+        if not sep or not name or not text.strip():
+            raise ParameterError(f"--network needs ELEMENT=EXPR, e.g. \"suspension=parallel("
+                                 f"spring(20000), damper(1500))\", got {item!r}")
+        if name in out:
+            raise ParameterError(f"--network {name!r} is given twice; give each element once")
+        out[name] = text.strip()
+    return out
+
+
 def parse_assignments(items) -> dict:
     """``{NAME: value}`` of the --set items (``NAME=VALUE``); one line naming a malformed one.
 
@@ -259,7 +291,9 @@ def chosen_vehicle(args) -> Vehicle:
     args : argparse.Namespace
         The parsed command line.
     """
-    return load_vehicle(getattr(args, "vehicle", None) or DEFAULT_VEHICLE)
+    vehicle = load_vehicle(getattr(args, "vehicle", None) or DEFAULT_VEHICLE)
+    networks = parse_networks(getattr(args, "network", None))
+    return vehicle.with_networks(networks) if networks else vehicle
 
 
 def vehicle_from_args(args, **extra) -> LinearModel:
@@ -309,7 +343,9 @@ def vehicle_and_model(args, **extra) -> tuple[Vehicle, LinearModel]:
     axles = getattr(args, "axle_positions", None)
     if _is_builtin_truck(args):
         return vehicle, tractor_semitrailer(params, axle_positions=axles or "thesis",
-                                            gravity=gravity)
+                                            gravity=gravity,
+                                            networks=parse_networks(getattr(args, "network",
+                                                                            None)))
     if axles is not None:
         raise RideComfortError(f"--axle-positions is for the built-in {DEFAULT_VEHICLE} only; "
                                f"the tyres of {vehicle.name} are where its file puts them "
@@ -334,8 +370,8 @@ def dof_count(vehicle: Vehicle) -> str:
 
 
 def vehicle_title(vehicle: Vehicle, gravity: float = 0.0) -> str:
-    """How the verbs name the vehicle in their first line: its file's name and DOF count, and
-    gravity's stiffness when included (e.g. ``quarter_car (2 DOFs)``).
+    """How the verbs name the vehicle in their first line: its file's name and DOF count, its
+    network elements, and gravity's stiffness when included (e.g. ``quarter_car (2 DOFs)``).
 
     Parameters
     ----------
@@ -345,6 +381,11 @@ def vehicle_title(vehicle: Vehicle, gravity: float = 0.0) -> str:
         Acceleration of gravity whose geometric stiffness the model includes [m/s^2]; 0: none.
     """
     title = f"{vehicle.name} ({dof_count(vehicle)})"
+    d = vehicle.description
+    nets = [f"{name} = {e.network}" for table in (d.elements, d.tyres)
+            for name, e in table.items() if getattr(e, "network", None) is not None]
+    if nets:
+        title += " with network " + "; ".join(nets)
     if gravity:
         title += f" with gravity stiffness (g = {gravity:g} m/s^2)"
     return title

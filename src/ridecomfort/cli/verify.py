@@ -13,6 +13,7 @@ from ..errors import RideComfortError, positive_number
 from ..outputs import figure_png, write_files_atomic
 from ..parameters import read_parameter_file
 from .common import (add_road_options, add_run_options, add_vehicle_options, parse_assignments,
+                     parse_networks,
                      prepare_out_dir, print_json, road_from_args, speed_from_args, to_jsonable)
 
 __all__ = ["PROGRESS_DELAY", "register", "run"]
@@ -99,7 +100,10 @@ def _vehicle(args):
     from ..vehicles import DEFAULT_VEHICLE, load
     from ..vehicles.tractor_semitrailer import tractor_semitrailer
 
+    networks = parse_networks(args.network)
     vehicle = load(args.vehicle)
+    if networks:
+        vehicle = vehicle.with_networks(networks)
     truck = args.vehicle == DEFAULT_VEHICLE
     values = dict(verification.VERIFICATION_INERTANCES) if truck else {}
     if args.params:
@@ -107,7 +111,8 @@ def _vehicle(args):
     values.update(parse_assignments(args.set))
     params = vehicle.parameters(**values)
     if truck:
-        return vehicle, tractor_semitrailer(params, axle_positions=args.axle_positions)
+        return vehicle, tractor_semitrailer(params, axle_positions=args.axle_positions,
+                                            networks=networks)
     if args.axle_positions != "thesis":
         raise RideComfortError(f"--axle-positions is for the built-in {DEFAULT_VEHICLE} only; "
                                f"the tyres of {vehicle.name} are where its file puts them")

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from dataclasses import replace
 from functools import partial
+from typing import Mapping
 
 from ..model import LinearModel, with_inputs
 from ..parameters import ParameterSet
@@ -67,7 +68,8 @@ def geometric_axle_positions(p) -> tuple:
 
 
 def tractor_semitrailer(params: ParameterSet | None = None, *, axle_positions="thesis",
-                        gravity: float = 0.0, **overrides) -> LinearModel:
+                        gravity: float = 0.0, networks: Mapping | None = None,
+                        **overrides) -> LinearModel:
     """Build the thesis vehicle.
 
     Parameters
@@ -82,6 +84,10 @@ def tractor_semitrailer(params: ParameterSet | None = None, *, axle_positions="t
         Acceleration of gravity [m/s^2] whose geometric stiffness is added to K (0, the default,
         is the thesis's model; :data:`ridecomfort.gravity.STANDARD_GRAVITY` = 9.80665 the
         vehicle at rest under its weight, see :mod:`ridecomfort.gravity`).
+    networks : Mapping of str to str, optional
+        Elements or tyres made networks of springs, dampers and inerters (element name to its
+        text, values [N/m, N s/m, kg] or parameter names; :meth:`Vehicle.with_networks`), e.g.
+        ``{"seat vertical": "parallel(spring(k_sz), series(damper(c_sz), inerter(b_sz)))"}``.
     **overrides
         Parameter values by thesis symbol, e.g. ``b_cfz=300.0`` [SI units of each parameter].
 
@@ -104,12 +110,13 @@ def tractor_semitrailer(params: ParameterSet | None = None, *, axle_positions="t
         positions = tuple(float(x) for x in axle_positions)
         if len(positions) != 5:
             raise ValueError("axle_positions needs 5 values [m behind the front axle]")
-    model = vehicle().model(p)
+    networks = dict(networks or {})
+    model = (vehicle().with_networks(networks) if networks else vehicle()).model(p)
     if not (isinstance(axle_positions, str) and axle_positions == "thesis"):
         model = with_inputs(model, positions)
     model = replace(model, name="tractor-semitrailer 14-DOF",
                     builder=partial(tractor_semitrailer, axle_positions=axle_positions,
-                                    gravity=gravity))
+                                    gravity=gravity, networks=networks or None))
     return with_gravity(model, gravity) if gravity else model
 
 
