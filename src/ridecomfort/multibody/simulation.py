@@ -201,7 +201,7 @@ def simulate(vehicle, params, t, u, *, hold: Mapping[str, float] | None = None,
         keep = (take >= 0) & (take < t.size) & (np.abs(times - take * h * substeps) < 0.1 * h)
         if np.unique(take[keep]).size != t.size:  # pragma: no cover - Exudyn sampling changed
             raise RuntimeError("the twin's sensors missed output samples")
-        i0 = int(mbs.GetNodeODE2Index(twin.nodes[name]))
+        i0 = int(mbs.GetNodeODE2Index(twin.node_index(name)))
         Q[take[keep], i0:i0 + values.shape[1]] = values[keep]
     fs = 1.0 / float(dt.mean())
     outputs, offset = _record(twin, Q, u, q_flat, fs)

@@ -54,7 +54,7 @@ functions (:func:`_exudyn`).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -132,6 +132,8 @@ class _Element:
     b: float
     free: float            # free-length offset of the spring [m] (minus the static deflection)
     tyre_input: int | None = None     # index of the road input (tyres)
+    network: object = None  # its NetworkTerm if the element is a network (k, c, b are then 0)
+    sign: float = 1.0       # the coordinate of its marker is sign * d (a carriage on p_1's body)
 
 
 @dataclass
@@ -182,7 +184,10 @@ class Twin:
     stats : dict
         Sizes of the assembled system (``"ode2"`` coordinates, ``"ae"`` algebraic equations).
     springs : dict
-        Element name to (spring object index, sign of its coordinate d).
+        Element name (a network's link: its model strut name) to (spring object index, sign of
+        its coordinate d).
+    network_nodes : dict of str to int
+        Internal-node DOF of a network element (``model.dofs``) to its node index.
     """
 
     SC: object
@@ -204,11 +209,23 @@ class Twin:
     probes: dict         # coordinate -> constraint index (tangent_stiffness only)
     stats: dict = field(default_factory=dict)
     springs: dict = field(default_factory=dict)   # element -> (spring object, sign of its d)
+    network_nodes: dict = field(default_factory=dict)  # network node DOF -> node index
 
     @property
     def coordinates(self) -> tuple:
-        """The description's coordinates, in its order."""
+        """The linear model's coordinates, in its order: the description's, then the internal
+        nodes of its network elements."""
         return tuple(self.dofs)
+
+    def node_index(self, name: str) -> int:
+        """Exudyn node index of a body or of a network's internal node.
+
+        Parameters
+        ----------
+        name : str
+            Body name, or a network node DOF (``model.dofs``).
+        """
+        return self.nodes[name] if name in self.nodes else self.network_nodes[name]
 
     # ---------------------------------------------------------------- state access
     def ode2_index(self, body: str, coordinate: int) -> int:
@@ -217,11 +234,11 @@ class Twin:
         Parameters
         ----------
         body : str
-            Body name.
+            Body name (or a network node DOF, coordinate 0).
         coordinate : int
             Coordinate of its node, in Exudyn's order (0, 1 the position, 2 the rotation).
         """
-        return int(self.mbs.GetNodeODE2Index(self.nodes[body])) + coordinate
+        return int(self.mbs.GetNodeODE2Index(self.node_index(body))) + coordinate
 
     def selection(self) -> np.ndarray:
         """(n_dofs, n_ode2) map from Exudyn's ODE2 coordinates to the description's."""
@@ -254,7 +271,9 @@ def _free_mode_coordinates(model) -> tuple:
     free = V[:, np.abs(w) <= 1e-9 * max(float(np.max(np.abs(w))), 1e-300)]
     if free.shape[1] == 0:
         return ()
-    scaled = free * np.sqrt(np.diagonal(mats.M))[:, None]
+    m = np.diagonal(mats.M)
+    # a massless coordinate (a network node) still counts, far behind any with mass
+    scaled = free * np.sqrt(np.maximum(m, 1e-12 * max(float(m.max()), 1e-300)))[:, None]
     _, _, pivots = qr(scaled.T, pivoting=True)
     return tuple(model.dofs[j] for j in sorted(pivots[:free.shape[1]]))
 
@@ -358,8 +377,15 @@ def build(vehicle, params=None, *, gravity: float = STANDARD_GRAVITY, preload: s
         return name
 
     laws = {s.name: tuple(float(v) for v in (s.k, s.c, s.b)) for s in model.struts}
-    elements = [_Element(name, e.points, float(geo.angles[name]), e.frame, *laws[name],
-                         -float(deflection.get(name, 0.0))) for name, e in d.elements.items()]
+    networks = {t.name: t for t in model.networks}
+    for name in d.tyres:
+        if name in networks:
+            raise RideComfortError(f"tyre {name!r}: the twin realises networks on elements, not "
+                                   "on tyres (the road would move a link's end); use a "
+                                   "spring-damper-inerter tyre for the twin")
+    elements = [_Element(name, e.points, float(geo.angles[name]), e.frame,
+                         *laws.get(name, (0.0, 0.0, 0.0)), -float(deflection.get(name, 0.0)),
+                         network=networks.get(name)) for name, e in d.elements.items()]
     inputs = [t.input for t in d.tyres.values()]
     elements += [_Element(name, (t.point,), 90.0, None, *laws[name],
                           -float(deflection.get(name, 0.0)), inputs.index(t.input))
@@ -368,7 +394,49 @@ def build(vehicle, params=None, *, gravity: float = STANDARD_GRAVITY, preload: s
     from ..vehicles.builder import direction_vector
 
     inerter_nodes, tyres, tyre_free = {}, [None] * len(inputs), [0.0] * len(inputs)
-    bases, springs = {}, {}
+    bases, springs, network_nodes = {}, {}, {}
+
+    def generic_node():
+        """A one-coordinate ODE2 node at 0 (an inerter's or a network node's coordinate) and
+        its coordinate marker."""
+        n = mbs.AddNode(eii.NodeGenericODE2(numberOfODE2Coordinates=1, referenceCoordinates=[0.0],
+                                            initialCoordinates=[0.0], initialCoordinates_t=[0.0]))
+        return n, coord(n, 0)
+
+    def network(el, m_rel, sign):
+        """The element's NetworkTerm built physically on its coordinate marker ``m_rel``
+        (coordinate sign * d): node 0 is ``m_rel``, node 1 the ground, each internal node a
+        NodeGenericODE2 (coordinate sign * x_n); a link's spring and damper are a
+        CoordinateSpringDamper on y_i - y_j, its inerter an ObjectGenericODE2 of mass
+        b [[1, -1], [-1, 1]] on the two coordinates ([[b]] with the ground), so the network's
+        kinetic energy is exactly 1/2 b (x_i' - x_j')^2 per link. Node 0's inertia sits on a
+        node held to m_rel (as an element's inerter). A node no inerter touches is massless:
+        its row of M is zero, which Exudyn's implicit trapezoidal rule solves exactly (its
+        Jacobian M + h/2 C + h^2/4 K keeps the damper and spring; see :func:`build`)."""
+        term = el.network
+        markers, ode2 = {0: m_rel, 1: m_ground}, {}
+        for n, dof in enumerate(term.nodes, start=2):
+            ode2[n], markers[n] = generic_node()
+            network_nodes[dof] = ode2[n]
+        if any(float(b) and 0 in pair for pair, _, _, b in term.links):
+            ode2[0], m_h = generic_node()
+            mbs.AddObject(eii.CoordinateConstraint(markerNumbers=[m_h, m_rel]))
+            inerter_nodes[el.name] = ode2[0]
+        for (i, j), k, c, b in term.links:
+            k, c, b = float(k), float(c), float(b)
+            name = term.link_name((i, j))
+            if k or c:
+                springs[name] = (mbs.AddObject(eii.CoordinateSpringDamper(
+                    markerNumbers=[markers[j], markers[i]], stiffness=k, damping=c,
+                    offset=-sign * float(deflection.get(name, 0.0)))), sign)
+            if b:
+                ends = [ode2[n] for n in (i, j) if n != 1]
+                mass = b * (np.array([[1.0]]) if len(ends) == 1 else
+                            np.array([[1.0, -1.0], [-1.0, 1.0]]))
+                mbs.AddObject(eii.ObjectGenericODE2(nodeNumbers=ends, massMatrix=mass))
+        return sign
+
+    network_sign = {}
     for el in elements:
         e = np.array(direction_vector(el.angle), dtype=float)
         sign = 1.0
@@ -425,20 +493,28 @@ def build(vehicle, params=None, *, gravity: float = STANDARD_GRAVITY, preload: s
         m_rel = mbs.AddMarker(eii.MarkerBodiesRelativeTranslationCoordinate(
             bodyNumbers=[obj0, obj1], localPosition0=[loc0[0], loc0[1], 0.0],
             localPosition1=[loc1[0], loc1[1], 0.0], axis0=[e[0], e[1], 0.0], offset=d_ref))
+        if el.network is not None:
+            network_sign[el.name] = network(el, m_rel, sign)
+            continue
         spring = mbs.AddObject(eii.CoordinateSpringDamper(
             markerNumbers=[m_ground, m_rel], stiffness=el.k, damping=el.c, offset=sign * el.free))
         springs[el.name] = (spring, sign)
         if el.tyre_input is not None:
             tyres[el.tyre_input], tyre_free[el.tyre_input] = spring, el.free
         if el.b:
-            n_b = mbs.AddNode(eii.NodeGenericODE2(numberOfODE2Coordinates=1,
-                                                  referenceCoordinates=[0.0],
-                                                  initialCoordinates=[0.0],
-                                                  initialCoordinates_t=[0.0]))
+            n_b, m_b = generic_node()
             mbs.AddObject(eii.ObjectGenericODE2(nodeNumbers=[n_b], massMatrix=np.array([[el.b]])))
-            m_b = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=n_b, coordinate=0))
             mbs.AddObject(eii.CoordinateConstraint(markerNumbers=[m_b, m_rel]))
             inerter_nodes[el.name] = n_b
+    elements = [replace(el, sign=network_sign[el.name]) if el.name in network_sign else el
+                for el in elements]
+    # the networks' internal nodes follow the description's coordinates, as in model.dofs
+    for t in model.networks:
+        for dof in t.nodes:
+            dofs[dof] = (dof, 0, network_sign[t.name])
+
+    def node_of(name):
+        return nodes[name] if name in nodes else network_nodes[name]
     # gravity on every body with mass
     if g > 0:
         for name in d.bodies:
@@ -447,19 +523,30 @@ def build(vehicle, params=None, *, gravity: float = STANDARD_GRAVITY, preload: s
                     markerNumber=mbs.AddMarker(eii.MarkerBodyMass(bodyNumber=objects[name])),
                     loadVector=[0.0, -g, 0.0]))
     # free rigid-body motions are held only while solving for static equilibrium
-    holds = {n: fix(nodes[dofs[n][0]], dofs[n][1], active=False)
+    holds = {n: fix(node_of(dofs[n][0]), dofs[n][1], active=False)
              for n in _free_mode_coordinates(model)}
     probe_holds = {}
     if probes:   # inactive constraints on every coordinate, for tangent_stiffness
-        probe_holds = {n: holds.get(n) if n in holds else fix(nodes[body], i, active=False)
+        probe_holds = {n: holds.get(n) if n in holds else fix(node_of(body), i, active=False)
                        for n, (body, i, _) in dofs.items()}
-    # node coordinates of every body, recorded at each output sample of a dynamic run
+    # node coordinates of every body and network node, recorded at each output sample of a
+    # dynamic run
     sensors = {name: mbs.AddSensor(eii.SensorNode(
-        nodeNumber=nodes[name], outputVariableType=exu.OutputVariableType.Coordinates,
-        storeInternal=True, writeToFile=False)) for name in d.bodies}
+        nodeNumber=node_of(name), outputVariableType=exu.OutputVariableType.Coordinates,
+        storeInternal=True, writeToFile=False)) for name in (*d.bodies, *network_nodes)}
     mbs.Assemble()
     return Twin(SC, mbs, vehicle, p, geo, model, g, preload, {n: nodes[n] for n in d.bodies},
                 dofs, tuple(elements), tyres, np.array(tyre_free), holds, inerter_nodes, sensors,
-                probe_holds, {"ode2": mbs.systemData.ODE2Size(), "ae": mbs.systemData.AEsize()},
-                springs)
+                probe_holds, {"ode2": mbs.systemData.ODE2Size(), "ae": mbs.systemData.AEsize(),
+                              "massless": _massless_nodes(model)},
+                springs, network_nodes)
+
+
+def _massless_nodes(model) -> tuple:
+    """Network node DOFs of ``model`` that no inerter touches (a zero row of M)."""
+    nodes = model.internal_dofs
+    if not nodes:
+        return ()
+    M = model.matrices().M
+    return tuple(n for n in nodes if not np.any(M[model.dofs.index(n)]))
 
