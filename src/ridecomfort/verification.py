@@ -405,7 +405,8 @@ def checked_vehicle(model, vehicle):
     from .vehicles import load
 
     vehicle = load(vehicle)
-    if tuple(model.dofs) != tuple(vehicle.dofs) or model.params is None:
+    if (tuple(model.dofs) != tuple(vehicle.dofs) + tuple(model.internal_dofs)
+            or model.params is None):
         raise RideComfortError(f"the model {model.name!r} is not one of vehicle "
                                f"{vehicle.name!r} (its coordinates differ); build it with "
                                "vehicle.model(...)")

@@ -12,7 +12,8 @@ The package, one job per module:
   :func:`static_deflections`; the construction is described there);
 * :mod:`.solve` -- Exudyn's solver settings, the static equilibrium (:func:`static_equilibrium`);
 * :mod:`.readout` -- the vehicle's outputs read exactly from the twin's coordinates
-  (:func:`element_force`, :func:`sampled_derivative`, :func:`output_angle`);
+  (:func:`element_force`, :func:`network_force`, :func:`sampled_derivative`,
+  :func:`output_angle`);
 * :mod:`.simulation` -- the time run on a prescribed road (:func:`simulate`);
 * :mod:`.linearisation` -- linearisation and tangent stiffness (:func:`linearize`,
   :func:`tangent_stiffness`).
@@ -21,7 +22,7 @@ Exudyn is optional (``pip install '.[multibody]'`` from a checkout); it is impor
 functions.
 """
 from .linearisation import Linearization, linearize, tangent_stiffness
-from .readout import element_force, output_angle, sampled_derivative
+from .readout import element_force, network_force, output_angle, sampled_derivative
 from .simulation import PROGRESS_EVERY, TwinSimulation, first_order_hold, simulate
 from .solve import _quiet, _settings, static_equilibrium  # noqa: F401  (_quiet, _settings: tests)
 from .twin import PRELOADS, STANDARD_GRAVITY, Twin, build, static_deflections
@@ -29,4 +30,5 @@ from .twin import PRELOADS, STANDARD_GRAVITY, Twin, build, static_deflections
 __all__ = ["STANDARD_GRAVITY", "PRELOADS", "Twin", "TwinSimulation", "Linearization", "build",
            "static_deflections", "static_equilibrium", "simulate", "linearize",
            "tangent_stiffness", "first_order_hold", "sampled_derivative", "element_force",
+           "network_force",
            "output_angle", "PROGRESS_EVERY"]

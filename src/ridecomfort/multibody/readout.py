@@ -1,7 +1,8 @@
 """The twin's outputs read exactly from its coordinates: placements of bodies and points with
 finite rotations, every element's exact coordinate d = e_f . (p_1 - p_0) - d_ref, the vehicle's
 outputs (positions, pitch angles, deflections, relative displacements) and element forces
-k d + c d' + b d'' with the rates by central differences; tyre loads.
+k d + c d' + b d'' with the rates by central differences (a network element's: its links' at
+its terminal, from its internal nodes' coordinates); tyre loads.
 """
 from __future__ import annotations
 
@@ -9,7 +10,7 @@ import numpy as np
 
 from .twin import Twin
 
-__all__ = ["sampled_derivative", "element_force", "output_angle"]
+__all__ = ["sampled_derivative", "element_force", "network_force", "output_angle"]
 
 
 def _coordinates_from(twin: Twin, Q: np.ndarray) -> dict:
@@ -121,6 +122,42 @@ def element_force(k: float, c: float, b: float, d, fs: float) -> np.ndarray:
             + b * sampled_derivative(d, fs, 2))
 
 
+def network_force(network, d, nodes: dict, fs: float) -> np.ndarray:
+    """Force [N] of a network element: the sum of its links' forces k x + c x' + b x'' at its
+    terminal node 0 (x = x_i - x_j of link (i, j); a link written (i, 0) counts with its sign
+    turned), the rates by :func:`sampled_derivative`, as
+    :func:`ridecomfort.gravity.static_strut_forces` sums the static ones.
+
+    Parameters
+    ----------
+    network : NetworkTerm
+        The element's network (:class:`ridecomfort.model.NetworkTerm`).
+    d : array_like
+        Its sampled coordinate d = x_0 [m].
+    nodes : dict of str to array_like
+        Each internal node's sampled displacement x_n [m], by its DOF name (``network.nodes``).
+    fs : float
+        Sample rate [Hz].
+    """
+    d = np.asarray(d, dtype=float)
+    x = {0: d, 1: np.zeros_like(d)}
+    x.update({n: np.asarray(nodes[dof], dtype=float)
+              for n, dof in enumerate(network.nodes, start=2)})
+    total = np.zeros_like(d)
+    for (i, j), k, c, b in network.links:
+        if 0 in (i, j):
+            total = total + (1.0 if i == 0 else -1.0) * element_force(
+                float(k), float(c), float(b), x[i] - x[j], fs)
+    return total
+
+
+def _network_nodes(twin: Twin, el, Q: np.ndarray) -> dict:
+    """Internal-node displacements x_n [m] of network element ``el`` from rows of ODE2
+    coordinates (the twin's node coordinate is sign * x_n, as its marker's is sign * d)."""
+    Q = np.atleast_2d(Q)
+    return {dof: el.sign * Q[:, twin.ode2_index(dof, 0)] for dof in el.network.nodes}
+
+
 def output_angle(output, values) -> float:
     """Direction [deg from fore-aft towards up] of a position or relative-displacement output
     (a :class:`~ridecomfort.vehicles.description.OutputEntry`) at parameter ``values`` [SI].
@@ -168,8 +205,13 @@ def _record(twin: Twin, Q: np.ndarray, u: np.ndarray, q_flat: np.ndarray, fs: fl
     for name, o in twin.vehicle.description.outputs.items():
         if o.kind == "force":
             el = by_name[o.target]
-            out[name] = element_force(el.k, el.c, el.b,
-                                      coords[o.target] - float(static_coords[o.target][0]), fs)
+            d = coords[o.target] - float(static_coords[o.target][0])
+            if el.network is not None:
+                now, flat = _network_nodes(twin, el, Q), _network_nodes(twin, el, q_flat)
+                out[name] = network_force(el.network, d,
+                                          {k: v - float(flat[k][0]) for k, v in now.items()}, fs)
+            else:
+                out[name] = element_force(el.k, el.c, el.b, d, fs)
     return {name: out[name] for name in twin.vehicle.description.outputs}, \
         {k: float(v[0]) for k, v in static.items()}
 

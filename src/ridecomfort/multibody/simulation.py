@@ -182,6 +182,11 @@ def simulate(vehicle, params, t, u, *, hold: Mapping[str, float] | None = None,
 
     mbs.SetPreStepUserFunction(road)
     ss = _settings(exu, h, steps, h * steps)
+    if twin.stats.get("massless"):
+        # A massless network node makes M singular, so Exudyn cannot solve M q'' = f for the
+        # initial accelerations (it warns and takes 0). The run starts at rest in static
+        # equilibrium, where every acceleration is 0 exactly: take that without the solve.
+        ss.timeIntegration.generalizedAlpha.computeInitialAccelerations = False
     ss.solution.sensors.writePeriod = h * substeps * (1 - 1e-9)
     start = time.perf_counter()
     ok = _quiet(exu, lambda: mbs.SolveDynamic(ss))
