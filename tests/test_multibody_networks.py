@@ -77,6 +77,21 @@ def test_design_preload_puts_the_nodes_at_rest_and_the_links_carry_the_static_fo
     assert at_node0 == pytest.approx(forces[term.name], rel=1e-9)
 
 
+@pytest.mark.parametrize("case", list(CASES))
+def test_a_run_at_rest_stays_at_rest_and_the_tyres_carry_the_weight(case):
+    """On a flat road the network twin stays in its static equilibrium (the step residuals are
+    the round-off of the preloaded springs' forces) and its tyres carry the whole weight."""
+    v = _vehicle(case)
+    p = v.parameters()
+    geo = v.geometry(p)
+    g = mb.STANDARD_GRAVITY
+    weight = g * sum(float(geo.mass[b]) for b in v.description.bodies)
+    m = len(v.description.tyres)
+    run = mb.simulate(v, p, np.arange(11) / 1000.0, np.zeros((11, m)), gravity=g)
+    assert sum(run.static_tyre_loads.values()) == pytest.approx(weight, rel=1e-9)
+    assert max(np.abs(y).max() for y in run.outputs.values()) < 1e-9
+
+
 @pytest.mark.parametrize("case, gravity_", [("ning", mb.STANDARD_GRAVITY),
                                             ("truck_seat", 0.0)])
 def test_time_run_follows_the_linear_model_as_well_as_the_plain_vehicle(case, gravity_):
@@ -99,10 +114,11 @@ def test_massless_node_time_run_matches_the_exact_first_order_form():
     """The Maxwell element's node has no mass: the twin integrates its zero-mass ODE2 coordinate
     with the implicit trapezoidal rule (its force balance c z' = k (d - z) at each step's end).
     Its response to a smooth bump equals the linear model's exact first-order form
-    (state_space.first_order_system, the node a first-order state) to the integrator's error."""
+    (state_space.first_order_system, the node a first-order state) to the integrator's error,
+    which a fake node mass of 0.01 kg would exceed fivefold."""
     v = _vehicle("maxwell")
     model = v.model()
-    fs = 2000.0
+    fs = 8000.0
     t = np.arange(int(0.8 * fs) + 1) / fs
     u = (0.02 * np.sin(np.pi * np.clip(t / 0.3, 0, 1)) ** 2)[:, None]   # a 0.3 s bump [m]
     run = mb.simulate(v, None, t, u, gravity=mb.STANDARD_GRAVITY)
@@ -119,8 +135,9 @@ def test_massless_node_time_run_matches_the_exact_first_order_form():
     Y = X @ sys_.Cx[0].T + u @ sys_.Cu[0].T
     for i, name in enumerate(names):
         assert np.abs(Y[:, i]).max() > 1e-3, name
+        # trapezoidal error at 8 kHz: 4e-7 (body), 6e-6 (deflection); a 0.01 kg node: 3e-5
         assert verification.difference_metrics(Y[:, i], run.outputs[name])[
-            "nrms_difference"] < 1e-3, name
+            "nrms_difference"] < 1.5e-5, name
 
 
 def test_network_force_readout_balances_the_sprung_mass(tmp_path):
@@ -156,7 +173,8 @@ def test_network_force_sums_the_links_at_node_0():
 
 
 def test_a_tyre_network_is_refused_in_one_line():
-    v = load("quarter_car").with_networks({"tyre": "parallel(spring(150000), series(spring(100000), damper(500)))"})
+    tyre = "parallel(spring(150000), series(spring(100000), damper(500)))"
+    v = load("quarter_car").with_networks({"tyre": tyre})
     with pytest.raises(RideComfortError, match=r"tyre 'tyre': the twin realises networks on "
                                                r"elements, not on tyres"):
         mb.build(v)

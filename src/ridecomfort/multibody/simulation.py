@@ -187,6 +187,13 @@ def simulate(vehicle, params, t, u, *, hold: Mapping[str, float] | None = None,
         # initial accelerations (it warns and takes 0). The run starts at rest in static
         # equilibrium, where every acceleration is 0 exactly: take that without the solve.
         ss.timeIntegration.generalizedAlpha.computeInitialAccelerations = False
+    if twin.network_nodes:
+        # At rest (a flat stretch of road) a step's residual is the round-off of the preloaded
+        # springs' cancelling forces, ~1e-11 N for a quarter car's, above the 1e-12 N absolute
+        # tolerance, and Newton cannot reduce it: accept residuals at 1e-13 of the largest
+        # static force (1e-13 N per N: 2.8e-10 N there, i.e. 1e-14 m of a 20 kN/m spring).
+        ss.timeIntegration.newton.absoluteTolerance = max(
+            ss.timeIntegration.newton.absoluteTolerance, 1e-13 * twin.stats["static_force"])
     ss.solution.sensors.writePeriod = h * substeps * (1 - 1e-9)
     start = time.perf_counter()
     ok = _quiet(exu, lambda: mbs.SolveDynamic(ss))

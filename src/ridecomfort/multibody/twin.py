@@ -538,7 +538,10 @@ def build(vehicle, params=None, *, gravity: float = STANDARD_GRAVITY, preload: s
     return Twin(SC, mbs, vehicle, p, geo, model, g, preload, {n: nodes[n] for n in d.bodies},
                 dofs, tuple(elements), tyres, np.array(tyre_free), holds, inerter_nodes, sensors,
                 probe_holds, {"ode2": mbs.systemData.ODE2Size(), "ae": mbs.systemData.AEsize(),
-                              "massless": _massless_nodes(model)},
+                              "massless": _massless_nodes(model),
+                              "static_force": max(
+                                  [abs(float(s.k) * float(deflection.get(s.name, 0.0)))
+                                   for s in model.struts], default=0.0)},
                 springs, network_nodes)
 
 
