@@ -3,6 +3,7 @@ included), links as spring-dampers and two-node inerter masses. Its linearisatio
 model's M, C, K with the nodes; its time runs follow the linear model; its static links carry
 the element's static force; its force readout balances the body it pushes."""
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -20,10 +21,14 @@ SEAT = "parallel(spring(7961.6), damper(788), series(damper(500), inerter(60)))"
 CASES = {"ning": ("quarter_car", {"suspension": NING}),
          "maxwell": ("quarter_car", {"suspension": MAXWELL}),
          "truck_seat": ("tractor_semitrailer", {"seat vertical": SEAT})}
+# a seat strut along the body's turning axes, written from the body to the seat (its marker
+# measures -d), with two internal nodes (spring, damper and inerter in series)
+HALF_CAR = {"half_car_carriage": (Path(__file__).parent / "data" / "half_car_seat.toml", {
+    "seat_fore_aft": "parallel(spring(3000), series(spring(6000), damper(300), inerter(5)))"})}
 
 
 def _vehicle(case):
-    name, networks = CASES[case]
+    name, networks = {**CASES, **HALF_CAR}[case]
     return load(name).with_networks(networks)
 
 
@@ -31,7 +36,7 @@ def _rel(a, b):
     return np.linalg.norm(a - b) / np.linalg.norm(b)
 
 
-@pytest.mark.parametrize("case", list(CASES))
+@pytest.mark.parametrize("case", [*CASES, *HALF_CAR])
 def test_linearisation_includes_the_network_nodes(case):
     """The twin's M, C, K in model.dofs (the internal node last) equal the linear model's: M and
     C to round-off, K to the numerical Jacobian's accuracy. The Maxwell node is massless (a
@@ -41,7 +46,7 @@ def test_linearisation_includes_the_network_nodes(case):
     mats = model.matrices()
     lin = mb.linearize(v, v.parameters())
     assert lin.coordinates == model.dofs and lin.free_dofs == len(model.dofs)
-    assert model.dofs[-1].endswith(": node 2")
+    assert model.dofs[-1].endswith(": node 3" if case in HALF_CAR else ": node 2")
     assert _rel(lin.M, mats.M) < 1e-10
     assert _rel(lin.C, mats.C) < 1e-10
     assert _rel(lin.K, mats.K) < 1e-6

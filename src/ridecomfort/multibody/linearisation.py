@@ -40,7 +40,8 @@ class Linearization:
         Dimension of the constraint null space (the description's number of coordinates by
         construction).
     coordinates : tuple of str
-        The coordinates, in order.
+        The coordinates, in order: the linear model's ``dofs`` (the description's, then the
+        internal nodes of network elements, which are free ODE2 coordinates of the twin).
     """
 
     M: np.ndarray

@@ -33,6 +33,25 @@ phi is counter-clockwise, so the description's nose-down pitch is theta = -phi):
   ``CoordinateConstraint`` s = d(q). Its kinetic energy is exactly 1/2 b d'^2 for any motion and
   Lagrange's equation gives exactly the ideal inerter force b d'' along the element (the
   d/dt dd/dq terms cancel), so nothing is linearised. The inerter's mass has no weight.
+* **Network elements** (:class:`~ridecomfort.model.NetworkTerm`) are built on the same
+  coordinate: node 0 is d (the element's marker), node 1 the ground, every internal node a
+  one-coordinate ``NodeGenericODE2`` (its displacement along the element, from its static
+  position; the linear model's node DOF). Each link's spring and damper is a
+  ``CoordinateSpringDamper`` between its two nodes' coordinates, preloaded with the link's
+  static deflection (:func:`ridecomfort.gravity.static_deflections`), so the springs carry the
+  element's static force and the nodes start at rest; each link's inerter is an
+  ``ObjectGenericODE2`` of mass b [[1, -1], [-1, 1]] on its two nodes ([[b]] with the ground;
+  node 0's inertia on a node tied to d, as an element's inerter): kinetic energy
+  1/2 b (x_i' - x_j')^2, exact. A node no inerter touches (a Maxwell element's) is an ODE2
+  coordinate without mass. Exudyn's implicit solver (generalized-alpha, here rho_inf = 1, the
+  trapezoidal rule) solves for the accelerations with the Jacobian M + gamma h D + beta h^2 K,
+  regular with the node's damper and spring, and the node's force balance c z' = f(z, d) holds
+  at each step's end with z, z' from the trapezoidal rule: the exact equation, integrated like
+  every other coordinate. Only its initial-acceleration solve (M q'' = f) is singular; a run
+  starts at rest, where q'' = 0 exactly, so it is skipped. The static solver and
+  ``ComputeLinearizedSystem`` never invert M. (A first-order ``NodeGenericODE1`` would not do:
+  Exudyn's implicit solver ignores the ODE1-ODE2 Jacobian coupling and its linearisation has
+  ODE2 coordinates only.) Networks on tyres are refused (the road would move a link's end).
 * **Tyres** are vertical elements from the ground below the tyre point (the ground does not
   rotate: exact) to the point, their free length moved by the prescribed road height u_i(t).
   A tyre's damping and inerter act on the point's motion; in a time run they would also need the
