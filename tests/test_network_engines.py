@@ -171,3 +171,61 @@ def test_simulate_agrees_with_evaluate_over_20_km(case):
     assert len(compared) >= 3
     for k in compared:
         assert got[k] == pytest.approx(ev.metrics[k], rel=0.02), k
+
+
+# ------------------------------------------------------------------------------ command line
+def _cli(*argv, cwd=None):
+    import subprocess
+    import sys
+    return subprocess.run([sys.executable, "-m", "ridecomfort", *argv], capture_output=True,
+                          text=True, cwd=cwd)
+
+
+def test_evaluate_network_option_is_the_library_result():
+    import json
+    p = _cli("evaluate", "--network", f"seat vertical={SEAT_S4}", "--json")
+    assert p.returncode == 0, p.stderr
+    printed = json.loads(p.stdout)
+    ev = rc.evaluate(_model("truck, series inerter at the seat"), 90 / 3.6, rc.Road.iso("A"))
+    for k, v in ev.metrics.items():
+        assert printed[k] == pytest.approx(float(v), rel=1e-12), k
+    plain = rc.evaluate(rc.tractor_semitrailer(), 90 / 3.6, rc.Road.iso("A")).metrics
+    assert printed["seat_vertical_wrms"] < 0.9 * plain["seat_vertical_wrms"]   # it does act
+
+
+@pytest.mark.parametrize("network,words", [
+    ("suspension", ["--network needs ELEMENT=EXPR"]),
+    ("suspensio=spring(1)", ["no element or tyre 'suspensio'", "did you mean suspension"]),
+    ("suspension=parallel(spring(k_x), damper(1))", ["unknown parameter 'k_x'"]),
+    ("suspension=series(inerter(1), inerter(2))", ["joined by inerters only"]),
+    ("suspension=parallel(spring(-1), damper(1))", ["negative", "passive"]),
+    ("suspension=series(spring(0), spring(1))", ["zero in series"]),
+    ("suspension=__import__('os')", ["is not spring(...)"]),
+    ("suspension=parallel(spring(k_s), series(damper(c_t), inerter(10)))",
+     ["'suspension: node 2' is held only by inerters", "give it a spring or a damper"]),
+])
+@pytest.mark.parametrize("verb", ["evaluate", "simulate"])
+def test_bad_networks_are_one_line_exit_2(verb, network, words, tmp_path):
+    p = _cli(verb, "--vehicle", "quarter_car", "--network", network, cwd=tmp_path)
+    assert p.returncode == 2, p.stderr
+    assert p.stderr.count("\n") == 1 and p.stdout == "", p.stderr
+    for w in words:
+        assert w in p.stderr, (w, p.stderr)
+    assert not list(tmp_path.iterdir())
+
+
+def test_verify_takes_a_maxwell_element_with_its_massless_node(tmp_path):
+    """The twin realises the Maxwell element's node as a coordinate without mass; the linear
+    run takes it as a first-order state: they agree within verify's limits."""
+    pytest.importorskip("exudyn")
+    import json
+    p = _cli("verify", "--vehicle", "quarter_car", "--network", f"suspension={MAXWELL}",
+             "--length-m", "50", "--seeds", "1", "--json", "--out", str(tmp_path / "v"))
+    assert p.returncode == 0, p.stderr
+    out = json.loads(p.stdout)
+    assert set(out["outputs"]) == {"body_vertical", "suspension_deflection", "tyre_load"}
+    for name, o in out["outputs"].items():
+        assert o["within_limit"] and o["nrms_difference"] < 0.02, name
+    lin = out["linearization_relative_difference"]
+    assert lin["free_dofs"] == 3                # z_s, z_u and the Maxwell node
+    assert lin["M"] < 1e-12 and lin["C"] < 1e-12 and lin["K"] < 1e-6

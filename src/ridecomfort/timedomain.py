@@ -61,7 +61,8 @@ from .model import LinearModel
 
 __all__ = [
     "DEFAULT_FS", "STEP_COST_S", "Simulation", "run_plan", "axle_inputs", "discretize_foh",
-    "propagate", "static_equilibrium", "equilibrium", "SimulationBlock", "simulate_blocks",
+    "propagate", "static_equilibrium", "initial_state", "equilibrium", "SimulationBlock",
+    "simulate_blocks",
     "simulate", "TimeEvaluation", "evaluate_simulation", "StreamingEvaluation", "RoadRun",
     "simulate_road", "recorded_samples", "estimated_run_time", "frequency_reference",
 ]
@@ -330,6 +331,29 @@ def static_equilibrium(model: LinearModel, u0) -> np.ndarray:
     return equilibrium(mats.K, mats.Kf, u0, model.name)
 
 
+def initial_state(sis, mats, u0, name: str = "model") -> np.ndarray:
+    """The state x~ of the time engine at rest on road heights ``u0`` [m] (u' = 0 before t = 0):
+    positions from :func:`equilibrium`, velocities zero, x~ = x - P u0.
+
+    Parameters
+    ----------
+    sis : SmoothInputSystem
+        The time engine's system (:func:`ridecomfort.state_space.smooth_input_system`).
+    mats : Matrices
+        The model's matrices [kg, N s/m, N/m; N/m per m of road].
+    u0 : array_like
+        Road height under each road input [m].
+    name : str
+        The model's name, for messages.
+    """
+    u0 = np.asarray(u0, dtype=float)
+    fos = sis.system
+    n = fos.Q.shape[-2]
+    q0 = equilibrium(np.reshape(mats.K, (n, n)), np.reshape(mats.Kf, (n, -1)), u0, name)
+    x = np.linalg.lstsq(fos.Q[0], q0 - fos.Qu[0] @ u0, rcond=None)[0]
+    return x - sis.P @ u0
+
+
 def equilibrium(K: np.ndarray, Kf: np.ndarray, u0, name: str = "model") -> np.ndarray:
     """Minimum-norm q0 [m, rad] with K q0 = Kf u0, checked to have zero residual.
 
@@ -463,10 +487,7 @@ def simulate_blocks(model: LinearModel, profile, speed: float, fs: float = DEFAU
 
     def run():
         t, x_front, u = heights(0, 1)
-        q0 = equilibrium(mats.K, mats.Kf, u[0], model.name)     # at rest: u' = 0 before t = 0
-        fos = sis.system
-        x_last = np.linalg.lstsq(fos.Q[0], q0 - fos.Qu[0] @ u[0], rcond=None)[0]
-        x_last = x_last - sis.P @ u[0]
+        x_last = initial_state(sis, mats, u[0], model.name)
         Y0 = (Cy @ x_last + Dy @ u[0])[None, :]
         u_last = u[0]
         for s in range(0, nt - 1, _CHUNK_STEPS):

@@ -56,39 +56,42 @@ def difference_metrics(reference, other) -> dict[str, float]:
             "correlation": float(np.corrcoef(a, b)[0, 1])}
 
 
-def linear_response(mats, output_matrices, t, u, K=None) -> np.ndarray:
-    """Outputs of M q'' + C q' + K q = Kf u from static equilibrium on u[0] (first-order hold).
+def linear_response(model, t, u, K=None) -> np.ndarray:
+    """Outputs of M q'' + C q' + K q = Kf u + Cf u' from static equilibrium on u[0].
 
-    Same discretisation as :func:`ridecomfort.timedomain.simulate`, with the option of another
-    stiffness matrix ``K`` (e.g. the twin's tangent stiffness with gravity).
+    The time engine's state and discretisation (:func:`ridecomfort.timedomain.simulate`: the
+    exact first-order form of :mod:`ridecomfort.state_space`, first-order hold), with the option
+    of another stiffness matrix ``K`` (e.g. the library's stiffness with gravity).
 
     Parameters
     ----------
-    mats : ridecomfort.model.Matrices
-    output_matrices : (ndarray, ndarray)
-        (Cq, Cu), the output coefficients [-, m/rad], from :meth:`LinearModel.output_matrices`.
+    model : LinearModel
+        One configuration (its outputs are read; force outputs as their law).
     t : ndarray
         Uniform times [s], (nt,).
     u : ndarray
         Road height under each road input [m], (nt, m).
     K : ndarray, optional
-        Stiffness matrix to use instead of ``mats.K`` [N/m and rotational equivalents], (n, n).
+        Stiffness matrix to use instead of the model's [N/m and rotational equivalents], (n, n).
 
     Returns
     -------
     ndarray, shape (nt, n_outputs) [SI: the outputs' units]
     """
-    from .model import first_order_form
-    from .timedomain import discretize_foh, equilibrium, propagate
+    from . import state_space, time_readout
+    from .timedomain import discretize_foh, initial_state, propagate
 
-    K = mats.K if K is None else K
-    n = K.shape[0]
-    A, B = first_order_form(replace(mats, K=K))
-    q0 = equilibrium(K, mats.Kf, u[0])
-    Phi, G0, G1 = discretize_foh(A, B, float(t[1] - t[0]))
-    X = propagate(Phi, u[:-1] @ G0.T + u[1:] @ G1.T, np.concatenate([q0, np.zeros(n)]))
-    Cq, Cu = output_matrices
-    return X[:, :n] @ Cq.T + u @ Cu.T
+    mats = model.matrices()
+    if K is not None:
+        mats = replace(mats, K=np.asarray(K, dtype=float))
+    sis = state_space.smooth_input_system(model, mats)
+    Phi, G0, G1 = discretize_foh(sis.A, sis.B, float(t[1] - t[0]))
+    x0 = initial_state(sis, mats, u[0], model.name)
+    X = propagate(Phi, u[:-1] @ G0.T + u[1:] @ G1.T, x0)
+    rows = time_readout.output_rows(model, model.output_names, sis)
+    R, S, S1 = (np.array([r[i] for r in rows]) for i in range(3))
+    rate = np.vstack([np.zeros_like(u[:1]), np.diff(u, axis=0)]) / float(t[1] - t[0])
+    return X @ R.T + u @ S.T + rate @ S1.T
 
 
 # ---------------------------------------------------------------------- the vehicle's own
@@ -415,8 +418,10 @@ def checked_vehicle(model, vehicle):
     mats = model.matrices()
     if np.any(mats.Cf) or np.any(mats.Mf):
         raise RideComfortError(f"{vehicle.name}: a tyre with damping or inertance forces the "
-                               "vehicle through the road's rate, which neither time run can "
-                               "take; set the tyres' c and b to 0 to verify")
+                               "vehicle through the road's rate, which the twin cannot take "
+                               "yet (its tyres act on the road's prescribed height only); set "
+                               "the tyres' c and b to 0 to verify ('ridecomfort simulate' "
+                               "takes tyre damping)")
     return vehicle
 
 
@@ -513,8 +518,7 @@ def verify(model, road="A", length: float = 100.0, speed: float = 60 / 3.6, seed
             # the library's gravity model (--gravity): K + K_g derived in sympy, not the twin's
             Kg = gravity_stiffness(model, vehicle, gravity)
             diagnosis["gravity_stiffness_source"] = "model"
-            Y = linear_response(coords.matrices(), coords.output_matrices(), lin.t, lin.inputs,
-                                K=Kg)
+            Y = linear_response(coords, lin.t, lin.inputs, K=Kg)
             heavy = _forces_from_coordinates(
                 model, {k: Y[:, i] for i, k in enumerate(names)}, fs)
             responses["linear_with_gravity_stiffness"] = heavy
