@@ -23,16 +23,17 @@ of ``frame``; ``d_ref`` its value at the design position, so d(0) = 0. A tyre's 
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Mapping
 
 import sympy as sp
 
-from .vehicles.description import Description, VehicleFileError, parse_description
+from .vehicles.description import Description, VehicleFileError
 from .vehicles.expressions import SYMPY
 
-__all__ = ["ExactKinematics", "exact_kinematics", "rotation", "direction"]
+__all__ = ["ExactKinematics", "exact_kinematics", "description_key", "KeyedDescription",
+           "rotation", "direction"]
 
 
 def rotation(theta) -> sp.Matrix:
@@ -99,7 +100,10 @@ class ExactKinematics:
     tyres : dict name -> sympy.Expr
         ``z_point(q) - z_point(0) - u`` of every tyre [m].
     laws : dict element or tyre name -> (k, c, b)
-        The element's law [N/m, N s/m, kg].
+        The element's law [N/m, N s/m, kg] (zero for a network element).
+    networks : dict element or tyre name -> network
+        The elements and tyres that are networks (:mod:`ridecomfort.networks`), the parsed
+        network of each; their law is the network's, not ``laws``.
     """
 
     name: str
@@ -115,6 +119,7 @@ class ExactKinematics:
     elements: Mapping[str, sp.Expr]
     tyres: Mapping[str, sp.Expr]
     laws: Mapping[str, tuple]
+    networks: Mapping[str, object] = field(default_factory=dict)
 
     def point(self, body: str, point: str | None) -> sp.Matrix:
         """A point's position in the vehicle frame as a function of q [m].
@@ -158,12 +163,51 @@ def exact_kinematics(description: Description) -> ExactKinematics:
     """
     if not description.text:                       # built in code, not read from a file
         return _build(description)
-    return _cached(description.text, description.source)
+    return _cached(KeyedDescription(description))
+
+
+def description_key(description: Description) -> tuple:
+    """What a cache of a description's derivations is keyed on: its text and source, and the
+    network of every element and tyre that has one (:meth:`Vehicle.with_networks` replaces
+    laws by networks without changing the text).
+
+    Parameters
+    ----------
+    description : Description
+        A parsed vehicle file (its ``text`` non-empty).
+    """
+    nets = tuple((table, name, str(e.network))
+                 for table, entries in (("elements", description.elements),
+                                        ("tyres", description.tyres))
+                 for name, e in entries.items() if e.network is not None)
+    return description.text, description.source, nets
+
+
+class KeyedDescription:
+    """A description hashed and compared by :func:`description_key`, for ``lru_cache``.
+
+    Parameters
+    ----------
+    description : Description
+        A parsed vehicle file (its ``text`` non-empty).
+    """
+
+    __slots__ = ("key", "description")
+
+    def __init__(self, description: Description):
+        self.key = description_key(description)
+        self.description = description
+
+    def __hash__(self):
+        return hash(self.key)
+
+    def __eq__(self, other):
+        return isinstance(other, KeyedDescription) and other.key == self.key
 
 
 @lru_cache(maxsize=16)
-def _cached(text: str, source: str) -> ExactKinematics:
-    return _build(parse_description(text, source))
+def _cached(keyed: KeyedDescription) -> ExactKinematics:
+    return _build(keyed.description)
 
 
 def _distinct_names(d: Description) -> None:
@@ -254,8 +298,10 @@ def _build(d: Description) -> ExactKinematics:
         z = at(*t.point)[1]
         tyres[name] = z - z.xreplace(zero) - u
         laws[name] = (ev(t.k), ev(t.c), ev(t.b))
+    nets = {name: e.network for entries in (d.elements, d.tyres)
+            for name, e in entries.items() if e.network is not None}
     return ExactKinematics(
         d.name, tuple(q[n] for n in d.dofs), inputs, symbols, values, cg, pitch,
         {b: ev(body.mass) for b, body in d.bodies.items()},
         {b: ev(body.pitch_inertia) for b, body in d.bodies.items()}, points, elements, tyres,
-        laws)
+        laws, nets)

@@ -449,10 +449,22 @@ def symbolic_dynamic_stiffness(network, s=None):
     return sp.cancel(sp.together(_zs(network, s, symbols, sp)))
 
 
+def _symbolic_value(value, symbols: Mapping, what: str):
+    """An element value as an exact sympy expression: a number as the rational of its decimal
+    text (7961.6 -> 39808/5), an expression evaluated with ``symbols`` (its decimal constants
+    made rational too)."""
+    import sympy as sp
+
+    if isinstance(value, float):
+        return sp.Rational(repr(value))
+    out = sp.sympify(_evaluate(value, symbols, what, expressions.SYMPY))
+    floats = out.atoms(sp.Float)
+    return out.xreplace({f: sp.Rational(repr(float(f))) for f in floats}) if floats else out
+
+
 def _zs(net, s, symbols, sp):
     if isinstance(net, _Element):
-        v = sp.Rational(repr(net.value)) if isinstance(net.value, float) \
-            else _evaluate(net.value, symbols, str(net), expressions.SYMPY)
+        v = _symbolic_value(net.value, symbols, str(net))
         return v * s ** {"spring": 0, "damper": 1, "inerter": 2}[net.kind]
     parts = [_zs(b, s, symbols, sp) for b in net.branches]
     if isinstance(net, Series):
@@ -489,6 +501,22 @@ class Strut:
         """
         values = values or {}
         return tuple(sum((_evaluate(v, values, f"{kind}({_text(v)})") for v in vs), 0.0)
+                     for kind, vs in (("spring", self.springs), ("damper", self.dampers),
+                                      ("inerter", self.inerters)))
+
+    def symbolic_coefficients(self, symbols: Mapping):
+        """The strut's (k [N/m], c [N s/m], b [kg]) as exact sympy expressions, for the
+        symbolic derivation (:func:`ridecomfort.symbolic.derive`): numbers as the rationals of
+        their decimal text, parameter expressions evaluated with ``symbols``.
+
+        Parameters
+        ----------
+        symbols : Mapping of str to sympy.Expr
+            Parameter name to its symbol or expression [SI unit of the element].
+        """
+        import sympy as sp
+
+        return tuple(sp.Add(*(_symbolic_value(v, symbols, f"{kind}({_text(v)})") for v in vs))
                      for kind, vs in (("spring", self.springs), ("damper", self.dampers),
                                       ("inerter", self.inerters)))
 

@@ -29,18 +29,48 @@ energies take as long) and is cached per description text;
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Mapping
 
 import numpy as np
 import sympy as sp
 
-from .kinematics import ExactKinematics, exact_kinematics
+from . import networks as _networks
+from .kinematics import ExactKinematics, KeyedDescription, exact_kinematics
 from .vehicles.catalog import DEFAULT_VEHICLE, load
 
-__all__ = ["SymbolicModel", "Motion", "energies", "lagrange", "derive", "numeric", "entries",
+__all__ = ["SymbolicModel", "SymbolicNetwork", "Motion", "energies", "lagrange", "derive", "numeric", "entries",
            "text_report", "latex_document", "geometric_stiffness"]
+
+
+@dataclass(frozen=True, eq=False)
+class SymbolicNetwork:
+    """An element or tyre of a vehicle that is a network (:mod:`ridecomfort.networks`), as the
+    derivation takes it.
+
+    Attributes
+    ----------
+    name : str
+        The element's or tyre's name.
+    text : str
+        The network's text form.
+    nodes : tuple of str
+        Its internal-node coordinates ``"NAME: node i"`` (as the numeric model's
+        ``internal_dofs``), nodes 2, 3, ... of :func:`ridecomfort.networks.realise`.
+    s : sympy.Symbol
+        The Laplace variable [rad/s].
+    Z : sympy.Expr
+        Its dynamic stiffness Z(s) [N/m] (force per relative displacement) as N(s)/D(s), a
+        rational function of s in the parameter symbols
+        (:func:`ridecomfort.networks.symbolic_dynamic_stiffness`).
+    """
+
+    name: str
+    text: str
+    nodes: tuple
+    s: sp.Symbol
+    Z: sp.Expr
 
 
 @dataclass(frozen=True, eq=False)
@@ -52,7 +82,8 @@ class SymbolicModel:
     name, title : str
         The vehicle's name and description.
     coordinates, inputs : tuple of str
-        Names of the generalised coordinates q [m or rad] and road inputs u [m].
+        Names of the generalised coordinates q [m or rad] and road inputs u [m]; the internal
+        nodes of network elements follow the body coordinates (``"NAME: node i"`` [m]).
     t : sympy.Dummy
         Time [s] (a Dummy, distinct from any parameter named ``t``).
     q, u : tuple of sympy functions of t
@@ -72,6 +103,8 @@ class SymbolicModel:
         Road-forcing matrices on u, u', u'' [N/m, N s/m, kg per unit of input].
     kinematics : ExactKinematics
         The exact kinematics the derivation started from.
+    networks : dict name -> SymbolicNetwork
+        The elements and tyres that are networks, in the order of their nodes in q.
     """
 
     name: str
@@ -93,6 +126,7 @@ class SymbolicModel:
     Cf: sp.Matrix
     Mf: sp.Matrix
     kinematics: ExactKinematics
+    networks: dict = field(default_factory=dict)
 
 
 def _first_order(expr, variables):
@@ -124,13 +158,12 @@ def derive(vehicle=DEFAULT_VEHICLE) -> SymbolicModel:
     d = load(vehicle).description
     if not d.text:                                 # built in code: nothing to key a cache on
         return _derive(exact_kinematics(d), d.title)
-    return _derive_cached(d.text, d.source)
+    return _derive_cached(KeyedDescription(d))
 
 
 @lru_cache(maxsize=16)
-def _derive_cached(text: str, source: str) -> SymbolicModel:
-    from .vehicles.description import parse_description
-    d = parse_description(text, source)
+def _derive_cached(keyed: KeyedDescription) -> SymbolicModel:
+    d = keyed.description
     return _derive(exact_kinematics(d), d.title)
 
 
@@ -151,7 +184,10 @@ def energies(kin: ExactKinematics, motion) -> tuple:
     -------
     (T, V, R) : sympy.Expr
         ``T = sum 1/2 m |v_cg|^2 + 1/2 I theta'^2 + sum 1/2 b d'^2``, ``V = sum 1/2 k d^2``,
-        ``R = sum 1/2 c d'^2`` over bodies and over elements and tyres.
+        ``R = sum 1/2 c d'^2`` over bodies and over elements and tyres. A network element
+        contributes its links instead: on the node positions x_0 = d, x_1 = 0 and x_n its
+        internal-node coordinates, each link (i, j) adds 1/2 b (x_i' - x_j')^2 to T,
+        1/2 k (x_i - x_j)^2 to V and 1/2 c (x_i' - x_j')^2 to R.
     """
     t = motion.time
     half = sp.Rational(1, 2)
@@ -161,8 +197,20 @@ def energies(kin: ExactKinematics, motion) -> tuple:
         T += half * kin.mass[body] * (vx**2 + vz**2) + half * kin.pitch_inertia[body] \
             * sp.diff(motion(kin.pitch[body]), t)**2                    # eq. 12, 14, 16-18
     for name, stroke in kin.strokes.items():
-        k, c, b = kin.laws[name]
         dq = motion(stroke)
+        if name in motion.networks:
+            realisation, nodes = motion.networks[name]
+            x = [dq, sp.Integer(0), *(motion(n) for n in nodes)]
+            for strut in realisation.struts:
+                k, c, b = strut.symbolic_coefficients(kin.values)
+                i, j = strut.nodes
+                dx = x[i] - x[j]
+                dv = sp.diff(dx, t)
+                T += half * b * dv**2
+                V += half * k * dx**2
+                R += half * c * dv**2
+            continue
+        k, c, b = kin.laws[name]
         dv = sp.diff(dq, t)
         T += half * b * dv**2                                           # inerters, eq. 13, 15
         V += half * k * dq**2                                           # eq. 20-24
@@ -187,14 +235,28 @@ class Motion:
     time : sympy.Dummy
         Time [s] (a Dummy: a parameter may be called t).
     q, u : tuple of sympy functions of time
-        The coordinates [m or rad] and road inputs [m].
+        The coordinates [m or rad] (the body coordinates, then the internal nodes of the
+        network elements) and road inputs [m].
+    coordinates : tuple of sympy.Symbol
+        The symbols q stands for: ``kin.coordinates`` and the network nodes [m or rad].
+    networks : dict name -> (Realisation, tuple of sympy.Symbol)
+        Each network element's or tyre's realisation (:func:`ridecomfort.networks.realise`)
+        and the symbols of its internal nodes 2, 3, ..., named ``"NAME: node i"`` [m].
     """
 
     def __init__(self, kin: ExactKinematics, first_order: bool):
         self.time = sp.Dummy("t")
-        self.q = tuple(sp.Function(s.name)(self.time) for s in kin.coordinates)
+        self.networks = {}
+        for name in kin.strokes:                  # elements, then tyres: the builder's order
+            if name in kin.networks:
+                realisation = _networks.realise(kin.networks[name])
+                self.networks[name] = (realisation, tuple(
+                    sp.Symbol(f"{name}: node {n.index}") for n in realisation.internal))
+        self.coordinates = (*kin.coordinates,
+                            *(s for _, nodes in self.networks.values() for s in nodes))
+        self.q = tuple(sp.Function(s.name)(self.time) for s in self.coordinates)
         self.u = tuple(sp.Function(s.name)(self.time) for s in kin.inputs)
-        self.variables = (*kin.coordinates, *kin.inputs)
+        self.variables = (*self.coordinates, *kin.inputs)
         self.to_time = dict(zip(self.variables, (*self.q, *self.u)))
         self.first_order = first_order
 
@@ -224,7 +286,7 @@ def lagrange(T, V, R, motion) -> sp.Matrix:
 def _derive(kin: ExactKinematics, title: str) -> SymbolicModel:
     motion = Motion(kin, first_order=True)
     t, q, u = motion.time, motion.q, motion.u
-    names = [s.name for s in kin.coordinates]
+    names = [s.name for s in motion.coordinates]
     inputs = [s.name for s in kin.inputs]
     T, V, R = energies(kin, motion)
     equations = lagrange(T, V, R, motion)
@@ -240,16 +302,29 @@ def _derive(kin: ExactKinematics, title: str) -> SymbolicModel:
     if any(e != 0 for e in rest):  # pragma: no cover - would be a derivation error
         raise AssertionError("equations of motion are not of the form "
                              "M q'' + C q' + K q + U u + U' u' + U'' u''")
+    s = sp.Symbol("s")
+    nets = {name: SymbolicNetwork(name, str(kin.networks[name]), tuple(n.name for n in nodes), s,
+                                  _readable(_networks.symbolic_dynamic_stiffness(
+                                      kin.networks[name], s), s))
+            for name, (_, nodes) in motion.networks.items()}
     return SymbolicModel(kin.name, title, tuple(names), tuple(inputs), t, q, u,
-                         dict(kin.symbols), T, V, R, equations, M, C, K, -U0, -U1, -U2, kin)
+                         dict(kin.symbols), T, V, R, equations, M, C, K, -U0, -U1, -U2, kin,
+                         nets)
+
+
+def _readable(z, s):
+    """Z(s) as N(s)/D(s), numerator and denominator each collected in powers of s."""
+    num, den = sp.fraction(sp.cancel(sp.together(z)))
+    num, den = (sp.collect(sp.expand(p), s) for p in (num, den))
+    return num if den == 1 else sp.Mul(num, sp.Pow(den, -1), evaluate=False)
 
 
 _NUMERIC = ("M", "C", "K", "Kf", "Cf", "Mf")
 
 
 @lru_cache(maxsize=16)
-def _lambdified_cached(text: str, source: str):
-    return _lambdify(_derive_cached(text, source))
+def _lambdified_cached(keyed: KeyedDescription):
+    return _lambdify(_derive_cached(keyed))
 
 
 def _lambdify(sm: SymbolicModel):
@@ -279,7 +354,7 @@ def numeric(params: Mapping[str, float], vehicle=DEFAULT_VEHICLE) -> tuple[np.nd
     if missing:
         raise KeyError(f"parameters missing for the symbolic model: {', '.join(missing)}")
     d = load(vehicle).description
-    f = _lambdified_cached(d.text, d.source) if d.text else _lambdify(sm)
+    f = _lambdified_cached(KeyedDescription(d)) if d.text else _lambdify(sm)
     values = [float(params[name]) for name in sm.params]
     return tuple(np.asarray(m, dtype=float) for m in f(*values))
 
