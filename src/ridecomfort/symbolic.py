@@ -424,6 +424,15 @@ def text_report(vehicle=DEFAULT_VEHICLE) -> str:
              "exact kinematics, linearised about the design position.",
              "q = (" + ", ".join(sm.coordinates) + ")",
              "u = (" + ", ".join(sm.inputs) + ")", ""]
+    if sm.networks:
+        lines.append("Networks: dynamic stiffness Z(s) [N/m], force per relative displacement, "
+                     "s the Laplace")
+        lines.append("variable [rad/s]; internal nodes are coordinates of q [m]")
+        for net in sm.networks.values():
+            nodes = f"  (q: {', '.join(net.nodes)})" if net.nodes else ""
+            lines.append(f"  {net.name} = {net.text}{nodes}")
+            lines.append(f"  Z[{net.name}](s) = {sp.sstr(net.Z)}")
+        lines.append("")
     for name, title in _shown(sm).items():
         sym = "  (symmetric: upper triangle)" if name in ("M", "C", "K") else ""
         lines.append(f"{name}: {title}{sym}")
@@ -472,7 +481,10 @@ def latex_document(vehicle=DEFAULT_VEHICLE, columns_per_block: int = 2) -> str:
     """
     sm = derive(vehicle)
     shown = _shown(sm)
-    qvec = " & ".join(sp.latex(sp.Symbol(n)) for n in sm.coordinates)
+    nodes = {n: (net.name, n.rpartition(" ")[2]) for net in sm.networks.values()
+             for n in net.nodes}
+    qvec = " & ".join(f"x_{{\\text{{{_latex_text(nodes[n][0])}}},{nodes[n][1]}}}" if n in nodes
+                      else sp.latex(sp.Symbol(n)) for n in sm.coordinates)
     uvec = " & ".join(sp.latex(sp.Symbol(n)) for n in sm.inputs)
     rhs = " + ".join(f"{_LATEX_SYMBOLS[n]} {s}" for n, s in
                      (("Kf", "u"), ("Cf", "\\dot u"), ("Mf", "\\ddot u")) if n in shown)
@@ -492,6 +504,15 @@ def latex_document(vehicle=DEFAULT_VEHICLE, columns_per_block: int = 2) -> str:
         f"\\[ q^T = \\begin{{pmatrix}} {qvec} \\end{{pmatrix}}, \\qquad "
         f"u^T = \\begin{{pmatrix}} {uvec} \\end{{pmatrix}} \\]",
     ]
+    if sm.networks:
+        parts.append("\\subsection*{Networks}")
+        parts.append("Dynamic stiffness $Z(s)$ [N/m] (force per relative displacement, $s$ the "
+                     "Laplace variable) of each element that is a network; its internal node "
+                     "$i$ is the coordinate $x_{\\text{element},i}$.")
+        for net in sm.networks.values():
+            parts.append(f"\\[ Z_{{\\text{{{_latex_text(net.name)}}}}}(s) = "
+                         f"{sp.latex(net.Z)} \\qquad "
+                         f"\\text{{\\texttt{{{_latex_text(net.text)}}}}} \\]")
     parts = [p for p in parts if p]
     for name, title in shown.items():
         mat = getattr(sm, name)

@@ -4,11 +4,36 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from ..errors import RideComfortError
 from ..outputs import probe_writable
 from ..vehicles import DEFAULT_VEHICLE, builtin_names, load
 from .common import write_atomic
 
-__all__ = ["register", "run"]
+__all__ = ["register", "run", "parse_networks"]
+
+
+def parse_networks(options) -> dict:
+    """The ``--network ELEMENT=NETWORK`` options as {element: network text}, split at the
+    first "=" (a network's text has none); a malformed or repeated one is a
+    :class:`RideComfortError`.
+
+    Parameters
+    ----------
+    options : sequence of str
+        The option values, e.g. ``["suspension=parallel(spring(k_s), damper(c_s))"]``
+        (network values in SI units [N/m, N s/m, kg] or parameter names).
+    """
+    out: dict = {}
+    for option in options:
+        name, eq, text = option.partition("=")
+        name, text = name.strip(), text.strip()
+        if not eq or not name or not text:
+            raise RideComfortError(f"--network {option!r}: write ELEMENT=NETWORK, e.g. "
+                                   "\"suspension=parallel(spring(k_s), damper(c_s))\"")
+        if name in out:
+            raise RideComfortError(f"--network gives {name!r} twice; give each element once")
+        out[name] = text
+    return out
 
 
 def register(sub) -> None:
@@ -27,11 +52,19 @@ def register(sub) -> None:
                     "(finite rotations, pins), linearised about the design position, "
                     "independently of the numeric assembly. Prints every non-zero entry in the "
                     "file's parameter symbols (SI units), or writes them as a LaTeX document.",
-        epilog="example: ridecomfort derive --vehicle quarter_car --latex matrices.tex")
+        epilog="examples: ridecomfort derive --vehicle quarter_car --latex matrices.tex; "
+               "ridecomfort derive --vehicle quarter_car --network "
+               "\"suspension=parallel(spring(k_s), series(damper(c_s), inerter(b_s)))\"")
     p.add_argument("--vehicle", metavar="NAME|FILE.toml", default=DEFAULT_VEHICLE,
                    help=f"a built-in vehicle ({', '.join(builtin_names())}) or a vehicle "
                         f"description file (default {DEFAULT_VEHICLE}, the thesis's 14-DOF "
                         "truck)")
+    p.add_argument("--network", metavar="ELEMENT=NETWORK", action="append", default=[],
+                   help="replace an element or tyre by a network of springs, dampers and "
+                        "inerters, e.g. --network \"suspension=parallel(spring(k_s), "
+                        "series(damper(c_s), inerter(b_s)))\" (values in SI units or the "
+                        "vehicle's parameters; repeatable): its internal nodes become "
+                        "coordinates and its dynamic stiffness Z(s) is printed")
     p.add_argument("--latex", metavar="FILE.tex",
                    help="write a standalone LaTeX document with q, u, M, C, K and Kf (Cf, Mf "
                         "where the vehicle has them) instead of printing the entries")
@@ -49,6 +82,8 @@ def run(args) -> int:
     from .. import symbolic
 
     vehicle = load(args.vehicle)          # a bad name or file: one line, nothing written
+    if args.network:
+        vehicle = vehicle.with_networks(parse_networks(args.network))
     target = probe_writable(Path(args.latex)) if args.latex else None
     if target is None:
         print(symbolic.text_report(vehicle), end="")
