@@ -103,7 +103,7 @@ class ExactKinematics:
         The element's law [N/m, N s/m, kg] (zero for a network element).
     networks : dict element or tyre name -> network
         The elements and tyres that are networks (:mod:`ridecomfort.networks`), the parsed
-        network of each; their law is the network's, not ``laws``.
+        network of each (values [N/m, N s/m, kg]); their law is the network's, not ``laws``.
     """
 
     name: str

@@ -23,6 +23,16 @@ eq. 12-30; :class:`Motion`, :func:`energies` and :func:`lagrange` also take the 
 ``tests/test_symbolic_vehicles.py`` linearises those nonlinear equations to the same matrices).
 Gravity is not in V here; its stiffness is :mod:`ridecomfort.gravity`'s.
 
+An element or tyre that is a network (:mod:`ridecomfort.networks`: a ``network`` key in the file
+or :meth:`~ridecomfort.vehicles.Vehicle.with_networks`) is realised
+(:func:`ridecomfort.networks.realise`): its internal nodes 2, 3, ... become generalised coordinates
+after the body ones, named ``"NAME: node i"`` as the numeric model's ``internal_dofs``; node 0 is
+the element's coordinate d (a tyre's includes the road input), node 1 is 0, and each link, a
+parallel k-c-b strut between nodes i and j, adds 1/2 k (x_i - x_j)^2 to V, 1/2 c (x_i' - x_j')^2
+to R and 1/2 b (x_i' - x_j')^2 to T (Smith 2002's force-current analogy). A massless node gives a
+zero row of M. The printed reports add each network's dynamic stiffness Z(s)
+(:func:`ridecomfort.networks.symbolic_dynamic_stiffness`) as N(s)/D(s).
+
 :func:`derive` takes a few seconds for the 14-DOF truck (4 s here; the thesis's hand-written
 energies take as long) and is cached per description text;
 :func:`numeric` evaluates it through :func:`sympy.lambdify`.

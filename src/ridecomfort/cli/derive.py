@@ -51,7 +51,10 @@ def register(sub) -> None:
                     "potential and dissipation functions of the description's exact kinematics "
                     "(finite rotations, pins), linearised about the design position, "
                     "independently of the numeric assembly. Prints every non-zero entry in the "
-                    "file's parameter symbols (SI units), or writes them as a LaTeX document.",
+                    "file's parameter symbols (SI units), or writes them as a LaTeX document. "
+                    "An element that is a network of springs, dampers and inerters (a 'network' "
+                    "key in the file, or --network) adds its internal nodes as coordinates, and "
+                    "its dynamic stiffness Z(s) is printed as a rational function of s.",
         epilog="examples: ridecomfort derive --vehicle quarter_car --latex matrices.tex; "
                "ridecomfort derive --vehicle quarter_car --network "
                "\"suspension=parallel(spring(k_s), series(damper(c_s), inerter(b_s)))\"")
