@@ -194,8 +194,12 @@ def test_build_compares_every_printed_value_of_table_4_1(built, case1):
     refs = _Refs()
     refs.feed(text)
     # summary + 4 metric tables of Table 4.1 + axle positions + J forms + parameters + with
-    # gravity + figures without counterpart + metadata
-    assert refs.tables == 1 + 4 + 1 + 1 + 1 + 1 + 1 + 1
+    # gravity + figures without counterpart + metadata + Smith's layouts (Chapter 2)
+    assert refs.tables == 1 + 4 + 1 + 1 + 1 + 1 + 1 + 1 + 1
+    layouts = text[text.index('id="table-layouts"'):]
+    layouts = layouts[:layouts.index("</table>")]
+    for name in ("S1", "S2", "S3", "S4", "S5", "S6", "S7", "S8", "Ning"):
+        assert f">{name}<" in layouts, name
     body = text[text.index('id="tables"'):text.index('id="notes"')]
     cells = re.findall(r"<td[^>]*>([^<]*)</td>", body)
     cmp = compare_with_thesis(case1)

@@ -156,9 +156,9 @@ def test_latex_shows_the_networks_and_their_nodes(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("option, message", [
-    ("suspension", "write ELEMENT=NETWORK"),
-    ("=spring(1)", "write ELEMENT=NETWORK"),
-    ("suspension=", "write ELEMENT=NETWORK"),
+    ("suspension", "--network needs ELEMENT=EXPR"),
+    ("=spring(1)", "--network needs ELEMENT=EXPR"),
+    ("suspension=", "--network needs ELEMENT=EXPR"),
     ("suspenson=spring(1)", "no element or tyre 'suspenson'"),
     ("suspension=parallel(spring(k_x), damper(1))", "unknown parameter 'k_x'"),
     ("suspension=series(spring(1))", "at least two branches"),
@@ -178,7 +178,7 @@ def test_a_network_option_given_twice_is_refused(capsys):
     assert main(["derive", "--vehicle", "quarter_car", "--network", "suspension=spring(1)",
                  "--network", "suspension=spring(2)"]) == 2
     err = capsys.readouterr().err.strip()
-    assert "'suspension' twice" in err and "\n" not in err
+    assert "'suspension' is given twice" in err and "\n" not in err
 
 
 # ------------------------------------------------------------------------ transmissibility

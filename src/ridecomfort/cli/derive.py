@@ -4,36 +4,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..errors import RideComfortError
 from ..outputs import probe_writable
 from ..vehicles import DEFAULT_VEHICLE, builtin_names, load
-from .common import write_atomic
+from .common import parse_networks, write_atomic
 
-__all__ = ["register", "run", "parse_networks"]
-
-
-def parse_networks(options) -> dict:
-    """The ``--network ELEMENT=NETWORK`` options as {element: network text}, split at the
-    first "=" (a network's text has none); a malformed or repeated one is a
-    :class:`RideComfortError`.
-
-    Parameters
-    ----------
-    options : sequence of str
-        The option values, e.g. ``["suspension=parallel(spring(k_s), damper(c_s))"]``
-        (network values in SI units [N/m, N s/m, kg] or parameter names).
-    """
-    out: dict = {}
-    for option in options:
-        name, eq, text = option.partition("=")
-        name, text = name.strip(), text.strip()
-        if not eq or not name or not text:
-            raise RideComfortError(f"--network {option!r}: write ELEMENT=NETWORK, e.g. "
-                                   "\"suspension=parallel(spring(k_s), damper(c_s))\"")
-        if name in out:
-            raise RideComfortError(f"--network gives {name!r} twice; give each element once")
-        out[name] = text
-    return out
+__all__ = ["register", "run"]
 
 
 def register(sub) -> None:
@@ -62,7 +37,7 @@ def register(sub) -> None:
                    help=f"a built-in vehicle ({', '.join(builtin_names())}) or a vehicle "
                         f"description file (default {DEFAULT_VEHICLE}, the thesis's 14-DOF "
                         "truck)")
-    p.add_argument("--network", metavar="ELEMENT=NETWORK", action="append", default=[],
+    p.add_argument("--network", metavar="ELEMENT=EXPR", action="append", default=[],
                    help="replace an element or tyre by a network of springs, dampers and "
                         "inerters, e.g. --network \"suspension=parallel(spring(k_s), "
                         "series(damper(c_s), inerter(b_s)))\" (values in SI units or the "
