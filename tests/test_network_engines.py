@@ -229,3 +229,28 @@ def test_verify_takes_a_maxwell_element_with_its_massless_node(tmp_path):
     lin = out["linearization_relative_difference"]
     assert lin["free_dofs"] == 3                # z_s, z_u and the Maxwell node
     assert lin["M"] < 1e-12 and lin["C"] < 1e-12 and lin["K"] < 1e-6
+
+
+def test_sweep_over_a_network_parameter(tmp_path):
+    """A sweep spec's [networks] table: the inertance of a series inerter (S4) at the truck's
+    seat, swept; each value is evaluate's for the same network, and the dataset names it."""
+    from ridecomfort import sweep
+
+    net = "parallel(spring(k_sz), damper(c_sz), series(damper(500), inerter(b_sz)))"
+    spec = sweep.parse_spec(f'speeds_kmh = [60]\nroad_classes = ["A"]\n[networks]\n'
+                            f'"seat vertical" = "{net}"\n[parameters]\nb_sz = [20, 60]\n')
+    ds = sweep.run_sweep(spec, workers=1, progress=False)
+    assert "seat vertical" in ds.attrs["networks"]
+    for b in (20.0, 60.0):
+        one = rc.tractor_semitrailer(networks={"seat vertical": net}, b_sz=b)
+        ev = rc.evaluate(one, 60 / 3.6, rc.Road.iso("A"))
+        got = float(ds["seat_vertical_wrms"].sel(b_sz=b).squeeze())
+        assert got == pytest.approx(float(ev.metrics["seat_vertical_wrms"]), rel=1e-6), b
+    assert float(ds["seat_vertical_wrms"].sel(b_sz=20.0).squeeze()) != pytest.approx(
+        float(ds["seat_vertical_wrms"].sel(b_sz=60.0).squeeze()), rel=1e-3)
+    with pytest.raises(RideComfortError, match="no element or tyre 'seat'"):
+        sweep.parse_spec('speeds_kmh = [60]\nroad_classes = ["A"]\n[networks]\n'
+                         'seat = "spring(1)"\n[parameters]\nb_sz = [20, 60]\n')
+    with pytest.raises(RideComfortError, match=r"\[networks\] must be a table"):
+        sweep.parse_spec('speeds_kmh = [60]\nroad_classes = ["A"]\nnetworks = 3\n'
+                         '[parameters]\nb_sz = [20, 60]\n')

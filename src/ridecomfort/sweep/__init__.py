@@ -21,9 +21,13 @@ road classes and a design::
     [fixed]                          # optional overrides held constant
     b_cfx = 0.0
 
+    [networks]                       # optional: elements made networks (ridecomfort.networks)
+    "seat vertical" = "parallel(spring(k_sz), damper(c_sz), series(damper(500), inerter(b_sz)))"
+
 Random designs (``"lhs"``, ``"sobol"``; :mod:`scipy.stats.qmc`) take ``samples``, ``seed`` and
 bounds ``{ min = ..., max = ... }`` (``log = true`` samples uniformly in log). Parameters are the
-vehicle's (``ridecomfort parameters --vehicle NAME`` lists them, SI units); for a vehicle with the
+vehicle's (``ridecomfort parameters --vehicle NAME`` lists them, SI units), also where a
+``[networks]`` text names them; for a vehicle with the
 truck's cab and seat parameters (the truck: thesis symbols) four derived ones too:
 ``cab_natural_frequency`` [Hz] and ``cab_damping_ratio`` [-] set k_cfz = k_crz and
 c_cfz = c_crz by eq. 64-65 (:func:`ridecomfort.suspension.cab_suspension`), and

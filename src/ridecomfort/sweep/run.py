@@ -630,6 +630,8 @@ def _assemble(spec: SweepSpec, results, unit):
              "road_waviness": spec.road_waviness, "tol": spec.tol, "spec": spec.source,
              "gravity_stiffness": int(spec.gravity), "vehicle": spec.vehicle.name,
              "software": "ridecomfort"}
+    if spec.vehicle.networks:
+        attrs["networks"] = "; ".join(f"{k} = {v}" for k, v in spec.vehicle.networks)
     if spec.road_breaks:
         attrs["road_breaks_cycles_per_m"] = list(spec.road_breaks)
         attrs["road_waviness"] = list(spec.road_waviness)

@@ -50,7 +50,7 @@ _PAIRS = {"cab": ("cab_natural_frequency", "cab_damping_ratio"),
 _SITE_MASS = {"cab": "m_c", "seat": "m_s"}
 _TOP_KEYS = ("design", "speeds_kmh", "road_classes", "road_waviness", "road_breaks", "samples",
              "seed", "axle_positions", "tol", "chunk_size", "parameters", "fixed", "title",
-             "gravity", "vehicle")
+             "gravity", "vehicle", "networks")
 _GRID_KEYS = ("start", "stop", "step", "num", "log")
 _BOUND_KEYS = ("min", "max", "log")
 
@@ -100,10 +100,14 @@ class VehicleRef:
         A built-in vehicle's name, or the path of the description file the text was read from.
     text : str or None
         The description file's TOML text; None for a built-in.
+    networks : tuple of (str, str)
+        Elements or tyres made networks (the spec's ``[networks]`` table: element name and
+        network text, values [N/m, N s/m, kg] or parameter names, which a sweep may vary).
     """
 
     name: str = DEFAULT_VEHICLE
     text: str | None = None
+    networks: tuple = ()
 
     @property
     def is_builtin_truck(self) -> bool:
@@ -129,26 +133,42 @@ def vehicle_for(spec) -> SweptVehicle:
     """
     ref = spec.vehicle if isinstance(spec, SweepSpec) else spec
     if ref is None or ref.is_builtin_truck:
-        return SweptVehicle(SPECS, default_parameters, tractor_semitrailer)
-    return SweptVehicle(_described(ref.name, ref.text).specs,
-                        partial(_described_parameters, ref.name, ref.text),
-                        partial(_described_model, ref.name, ref.text))
+        networks = dict(ref.networks) if ref is not None else {}
+        return SweptVehicle(SPECS, default_parameters,
+                            partial(tractor_semitrailer, networks=networks) if networks
+                            else tractor_semitrailer)
+    return SweptVehicle(_described(ref.name, ref.text, ref.networks).specs,
+                        partial(_described_parameters, ref.name, ref.text, ref.networks),
+                        partial(_described_model, ref.name, ref.text, ref.networks))
 
 
 @lru_cache(maxsize=8)
-def _described(name: str, text: str | None) -> Vehicle:
-    """The built-in vehicle ``name``, or the one described by ``text`` (read from ``name``)."""
-    return load(name) if text is None else Vehicle(parse_description(text, name))
+def _described(name: str, text: str | None, networks: tuple = ()) -> Vehicle:
+    """The built-in vehicle ``name``, or the one described by ``text`` (read from ``name``),
+    with ``networks`` ((element, text) pairs) applied."""
+    vehicle = load(name) if text is None else Vehicle(parse_description(text, name))
+    return vehicle.with_networks(dict(networks)) if networks else vehicle
 
 
-def _described_parameters(name: str, text: str | None, **overrides):
-    return _described(name, text).parameters(**overrides)
+def _described_parameters(name: str, text: str | None, networks: tuple, **overrides):
+    return _described(name, text, networks).parameters(**overrides)
 
 
-def _described_model(name: str, text: str | None, params, axle_positions="thesis",
-                     gravity: float = 0.0):
+def _described_model(name: str, text: str | None, networks: tuple, params,
+                     axle_positions="thesis", gravity: float = 0.0):
     # axle_positions: the truck's only, refused for another vehicle when the spec is read
-    return _described(name, text).model(params, gravity=gravity)
+    return _described(name, text, networks).model(params, gravity=gravity)
+
+
+def _networks(value) -> tuple:
+    """The spec's ``[networks]`` table as (element, text) pairs; checked with the vehicle."""
+    if value is None:
+        return ()
+    if not isinstance(value, dict) or not all(isinstance(v, str) for v in value.values()):
+        raise RideComfortError('[networks] must be a table of ELEMENT = "network text", e.g. '
+                               '"seat vertical" = "parallel(spring(k_sz), series(damper(c_sz), '
+                               'inerter(b_sz)))"')
+    return tuple((str(k), v) for k, v in value.items())
 
 
 def _vehicle_ref(value, source: str) -> VehicleRef:
@@ -314,6 +334,11 @@ def parse_spec(text: str, source: str = "<spec>") -> SweepSpec:
     if not isinstance(fixed, dict):
         raise RideComfortError("[fixed] must be a table of NAME = value")
     vehicle = _vehicle_ref(table.get("vehicle"), source)
+    networks = _networks(table.get("networks"))
+    if networks:
+        from dataclasses import replace as _replace
+        vehicle = _replace(vehicle, networks=networks)
+        _described(vehicle.name, vehicle.text, networks)       # checked now: one line
     specs = vehicle_for(vehicle).specs
     dims = tuple(_dimension(name, entry, design, specs) for name, entry in params.items())
     fixed = {name: _fixed_value(name, value, specs) for name, value in fixed.items()}
