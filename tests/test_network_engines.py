@@ -254,3 +254,28 @@ def test_sweep_over_a_network_parameter(tmp_path):
     with pytest.raises(RideComfortError, match=r"\[networks\] must be a table"):
         sweep.parse_spec('speeds_kmh = [60]\nroad_classes = ["A"]\nnetworks = 3\n'
                          '[parameters]\nb_sz = [20, 60]\n')
+
+
+@pytest.mark.parametrize("layout", ["S4", "S5", "S7"])
+def test_update_engine_condenses_a_varied_network_to_its_impedance(layout):
+    """A batch varying a network's values: the update engine takes the element as one rank-1
+    modification D = Z(jw) on a base without its internal nodes (modification.py), whatever the
+    number of links; every configuration equals its own direct evaluation."""
+    from ridecomfort import modification
+    from ridecomfort.vehicles.tractor_semitrailer import tractor_semitrailer
+
+    net = {"seat vertical": networks.smith_layout(layout, k="k_sz", c="c_sz", b="b_sz",
+                                                  k1=15000.0, k2=8000.0, k3=40000.0)}
+    values = {"k_sz": np.array([6e3, 9e3, 12e3]), "b_sz": np.array([30.0, 60.0, 100.0])}
+    batch = tractor_semitrailer(networks=net, **values)
+    mod = modification.modification_of(batch)
+    assert len(mod.impedances) == 1 and mod.A.shape[1] == 1
+    assert mod.keep is not None and len(mod.keep) == 14            # the body coordinates
+    speed = 90 / 3.6
+    up = rc.evaluate(batch, speed, ROAD, engine="update")
+    assert up.details["modified"].all()
+    for i in range(3):
+        one = tractor_semitrailer(networks=net, **{k: v[i] for k, v in values.items()})
+        ref = rc.evaluate(one, speed, ROAD, engine="direct")
+        for k, v in ref.metrics.items():
+            assert up.metrics[k][i] == pytest.approx(v, rel=1e-6), (layout, i, k)

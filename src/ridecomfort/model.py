@@ -196,12 +196,25 @@ class NetworkTerm:
         """
         K, C, B = self.nodal_matrices(batch)
         w = np.asarray(w, dtype=float)
-        jw = (1j * w)[:, None, None]
-        Z = K[..., None, :, :] + jw * C[..., None, :, :] + jw ** 2 * B[..., None, :, :]
-        z = Z[..., 0, 0]
-        if Z.shape[-1] > 2:
+
+        def entry(i, j):                # Z_ij = K_ij + j w C_ij - w^2 B_ij, batch + (nf,)
+            return (K[..., i, j][..., None] - w ** 2 * B[..., i, j][..., None]
+                    + 1j * w * C[..., i, j][..., None])
+
+        z = entry(0, 0)
+        m = K.shape[-1] - 2
+        if m == 1:                      # the common cases written out (solve is slow on 1x1)
+            z = z - entry(0, 2) ** 2 / entry(2, 2)
+        elif m == 2:
+            a, b_, d = entry(2, 2), entry(2, 3), entry(3, 3)
+            x, y = entry(0, 2), entry(0, 3)
+            z = z - (x * x * d - 2 * x * y * b_ + y * y * a) / (a * d - b_ * b_)
+        elif m > 2:
+            jw = (1j * w)[:, None, None]
+            Z = K[..., None, :, :] + jw * C[..., None, :, :] + jw ** 2 * B[..., None, :, :]
             zi = Z[..., 0, 2:]
-            z = z - np.einsum("...i,...i->...", zi, np.linalg.solve(Z[..., 2:, 2:], zi[..., None])[..., 0])
+            z = z - np.einsum("...i,...i->...", zi,
+                              np.linalg.solve(Z[..., 2:, 2:], zi[..., None])[..., 0])
         return z
 
 

@@ -82,6 +82,13 @@ class Modification:
         Their inertance or mass [kg], (batch, r).
     names : tuple of str
         The elements.
+    keep : ndarray of int or None
+        The model's DOFs the base has (None: all); a network element whose values vary is
+        condensed to its terminals: its internal nodes are not in the base.
+    impedances : tuple of (int, NetworkTerm, ndarray)
+        Per condensed network element: its column in ``A``, the element and the configurations
+        of the model's flattened batch these rows are; its D is its Z(j w) [N/m]
+        (:meth:`~ridecomfort.model.NetworkTerm.impedance`), rank 1 however many links vary.
     """
 
     base: object
@@ -91,6 +98,8 @@ class Modification:
     c: np.ndarray
     b: np.ndarray
     names: tuple
+    keep: np.ndarray | None = None
+    impedances: tuple = ()
 
 
 def _batched(*values) -> bool:
@@ -115,7 +124,15 @@ def modification_of(model: LinearModel) -> Modification | None:
         return None         # preloads that vary over the batch: not a rank-r modification
     columns, values, names = [], [], []
     struts, inertias = [], []
+    condensed, links, dropped = _condensed_networks(model)
+    zero = np.zeros(n)
+    for t in condensed:                  # rank 1 each: D = Z(j w), the internal nodes condensed
+        columns.append((t.dofs, t.road))
+        values.append((zero, zero, zero))
+        names.append(t.name)
     for s in model.struts:
+        if s.name in links:
+            continue
         if _batched(*s.dofs.values(), *s.road.values()):
             return None
         if not _batched(s.k, s.c, s.b):
@@ -137,12 +154,55 @@ def modification_of(model: LinearModel) -> Modification | None:
         inertias.append(replace(t, mass=0.0))
     if not columns or len(columns) > MAX_RANK:
         return None
-    A = _coefficients([c[0] for c in columns], model.dofs)
+    keep = np.array([i for i, d in enumerate(model.dofs) if d not in dropped], dtype=int)
+    dofs = tuple(model.dofs[i] for i in keep)
+    A = _coefficients([c[0] for c in columns], dofs)
     G = _coefficients([c[1] for c in columns], tuple(r.name for r in model.road_inputs))
     k, c, b = (np.stack([np.broadcast_to(np.asarray(v[i], dtype=float), batch).reshape(n)
                          for v in values], axis=-1) for i in range(3))
-    base = replace(model, struts=tuple(struts), inertias=tuple(inertias)).matrices()
-    return Modification(base, A, G, k, c, b, tuple(names))
+    base = replace(model, dofs=dofs, struts=tuple(struts), inertias=tuple(inertias),
+                   networks=tuple(t for t in model.networks if t not in condensed)).matrices()
+    configs = np.arange(n)
+    return Modification(base, A, G, k, c, b, tuple(names),
+                        keep if dropped else None,
+                        tuple((j, _flat_term(t, batch), configs)
+                              for j, t in enumerate(condensed)))
+
+
+def _condensed_networks(model):
+    """The network elements whose values vary over the batch and that can be condensed to their
+    terminals (no output reads an internal node), the names of their links and their nodes."""
+    Cq = model.output_matrices()[0] if model.networks else None
+    condensed, links, dropped = [], set(), set()
+    for t in model.networks:
+        if not any(_batched(*v) for _, *v in t.links):
+            continue
+        cols = [model.dofs.index(nm) for nm in t.nodes]
+        if cols and np.any(Cq[:, cols]):
+            continue
+        condensed.append(t)
+        links.update(t.link_name(pair) for pair, *_ in t.links)
+        dropped.update(t.nodes)
+    return condensed, links, dropped
+
+
+def _flat_term(term, batch):
+    """``term`` with its link values flattened over the batch, shape (b,)."""
+    n = int(np.prod(batch, dtype=np.int64))
+    return replace(term, links=tuple(
+        (pair, *(np.broadcast_to(np.asarray(v, dtype=float), batch).reshape(n) for v in vals))
+        for pair, *vals in term.links))
+
+
+def _impedances(mod: Modification, sel, w: np.ndarray) -> list:
+    """(column, Z(j w) of configurations ``sel``, (len(sel), nf)) per condensed network."""
+    out = []
+    for j, term, configs in mod.impedances:
+        rows = configs[sel]
+        sub = replace(term, links=tuple((pair, *(v[rows] for v in vals))
+                                        for pair, *vals in term.links))
+        out.append((j, sub.impedance(w, (len(rows),))))
+    return out
 
 
 def _coefficients(maps, names: tuple) -> np.ndarray:
@@ -171,7 +231,8 @@ def take(mod: Modification, idx) -> Modification:
     idx : ndarray of int
         Configurations to keep.
     """
-    return Modification(mod.base, mod.A, mod.G, mod.k[idx], mod.c[idx], mod.b[idx], mod.names)
+    return Modification(mod.base, mod.A, mod.G, mod.k[idx], mod.c[idx], mod.b[idx], mod.names,
+                        mod.keep, tuple((j, t, configs[idx]) for j, t, configs in mod.impedances))
 
 
 def base_receptances(mod: Modification, w: np.ndarray, E: np.ndarray, Cq: np.ndarray,
@@ -197,6 +258,8 @@ def base_receptances(mod: Modification, w: np.ndarray, E: np.ndarray, Cq: np.nda
     Cu : ndarray
         Output coefficients on the road inputs [-], (n_out, m).
     """
+    if mod.keep is not None:               # condensed networks' nodes: not in the base
+        Cq = Cq[:, mod.keep]
     arrays = (*(getattr(mod.base, f) for f in ("M", "C", "K", "Kf", "Cf", "Mf")),
               mod.A, mod.G, w, E, Cq, Cu)
     digest = hashlib.sha1(b"".join(np.ascontiguousarray(a).tobytes() for a in arrays)).hexdigest()
@@ -298,12 +361,16 @@ def modified_response(mod: Modification, shared, sel, w: np.ndarray, power: bool
     out = np.empty((len(sel), n_out + extra, nf), dtype=float if power else complex)
     ok = np.ones(len(sel), dtype=bool)
     w2 = w**2
+    sel = np.asarray(sel)
+    networks = _impedances(mod, sel, w)
     for s in range(0, len(sel), _BLOCK):
         blk = sel[s:s + _BLOCK]
         kb = len(blk)
         D = np.empty((r, kb, nf), complex)                 # k + j w c - w^2 b per element
         np.subtract(mod.k[blk].T[:, :, None], mod.b[blk].T[:, :, None] * w2, out=D.real)
         np.multiply(mod.c[blk].T[:, :, None], w, out=D.imag)
+        for j, Z in networks:                              # a condensed network: Z(j w)
+            D[j] += Z[s:s + kb]
         z, worst = _solve_modified(P, D, q)
         z *= D
         tmp = np.empty((kb, nf), complex)

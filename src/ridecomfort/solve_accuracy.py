@@ -28,10 +28,16 @@ ACCURACY_SHARE = 0.1
 
 
 # ------------------------------------------------------------- accuracy of the solve, causes
-def _dynamic_diagonal_spread(mats: Matrices, w: np.ndarray) -> np.ndarray:
-    """max_i |Z_ii| / min_i |Z_ii| of Z = K + j w C - w^2 M, the largest over ``w`` [rad/s];
-    shape (b,). A cheap screen for badly scaled configurations (see :data:`SCREEN_SPREAD`)."""
+def _dynamic_diagonal_spread(mats: Matrices, w: np.ndarray, rows=None) -> np.ndarray:
+    """max_i |Z_ii| / min_i |Z_ii| of Z = K + j w C - w^2 M over DOFs ``rows`` (default all),
+    the largest over ``w`` [rad/s]; shape (b,). A cheap screen for badly scaled configurations
+    (see :data:`SCREEN_SPREAD`). A network's internal nodes are left out by the caller: a node
+    without inertance has |Z_ii| ~ k + w c while the bodies' grow as w^2 m, a spread of 1e5 and
+    more at 80 Hz that says nothing about the solve (absurd link values still show on the
+    bodies' diagonals, through the links at the element's terminal)."""
     k, c, m = (np.diagonal(X, axis1=-2, axis2=-1)[:, None, :] for X in (mats.K, mats.C, mats.M))
+    if rows is not None:
+        k, c, m = k[..., rows], c[..., rows], m[..., rows]
     w = w[:, None]
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
         z2 = (k - w**2 * m) ** 2 + (w * c) ** 2                          # |Z_ii|^2 (b, nw, n)
@@ -110,7 +116,9 @@ def _check_accuracy(model: LinearModel, mats: Matrices, plan, index=None):
     output, the condition number of Z and the parameter that causes it (with the value up to
     which it is accurate)."""
     w = 2 * np.pi * plan.check_frequencies
-    suspect = _dynamic_diagonal_spread(mats, w) > SCREEN_SPREAD
+    nodes = set(getattr(model, "internal_dofs", ()))
+    rows = [i for i, d in enumerate(model.dofs) if d not in nodes] if nodes else None
+    suspect = _dynamic_diagonal_spread(mats, w, rows) > SCREEN_SPREAD
     if not suspect.any():
         return suspect, None
     idx = np.flatnonzero(suspect)
