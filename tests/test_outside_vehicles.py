@@ -84,10 +84,22 @@ def test_city_bus_inclined_strut_stiffness_is_k_sin_squared():
                                          + 4 * 900000.0, rel=1e-12)
 
 
-def test_simulate_refuses_tyre_damping_with_what_to_do():
+def test_simulate_takes_tyre_damping_and_agrees_with_evaluate():
+    """The offset car's damped tyres force it through the road's rate: the time engine carries
+    it in its state (x~ = x - B1 u) and agrees with the frequency engine over 5 km (2 %)."""
+    from ridecomfort.iso8608_stream import StreamedProfile
+    from ridecomfort.metrics import COMFORT_BAND
+
     model = _load("offset_car").model()
-    with pytest.raises(RideComfortError, match=r"set the tyres' c and b to 0"):
-        list(timedomain.simulate_blocks(model, None, 25.0))
+    assert np.any(model.matrices().Cf)
+    road = iso8608.Road.iso("A")
+    ev = timedomain.frequency_reference(model, 25.0, road)
+    run = timedomain.simulate_road(model, StreamedProfile(road, 5000.0, 0.01, seed=2), 25.0,
+                                   band=COMFORT_BAND, record_s=0.0)
+    compared = [k for k in ev.metrics if k in run.banded.metrics]
+    assert compared
+    for k in compared:
+        assert run.banded.metrics[k] == pytest.approx(ev.metrics[k], rel=0.02), k
 
 
 def test_verify_stationary_force_metric_equals_evaluate():
