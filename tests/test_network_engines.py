@@ -279,3 +279,43 @@ def test_update_engine_condenses_a_varied_network_to_its_impedance(layout):
         ref = rc.evaluate(one, speed, ROAD, engine="direct")
         for k, v in ref.metrics.items():
             assert up.metrics[k][i] == pytest.approx(v, rel=1e-6), (layout, i, k)
+
+
+# ------------------------------------------------------------------------------ vehicle files
+def _quarter_car_file(tmp_path, element_lines: str) -> str:
+    text = load("quarter_car").description.text
+    head, rest = text.split("[elements.suspension]", 1)
+    tail = rest[rest.index("\n[", 1):] if "\n[" in rest[1:] else ""
+    path = tmp_path / "car.toml"
+    path.write_text(head + "[elements.suspension]\n" + element_lines + "\n" + tail)
+    return str(path)
+
+
+def test_a_network_key_in_a_vehicle_file_is_the_network(tmp_path):
+    import json
+    lines = ('between = ["body", "wheel"]\ndirection = "vertical"\n'
+             f'network = "{MAXWELL}"\n')
+    p = _cli("evaluate", "--vehicle", _quarter_car_file(tmp_path, lines), "--json")
+    assert p.returncode == 0, p.stderr
+    ev = rc.evaluate(_model("quarter car, Maxwell suspension"), 90 / 3.6, rc.Road.iso("A"))
+    for k, v in ev.metrics.items():
+        assert json.loads(p.stdout)[k] == pytest.approx(float(v), rel=1e-12), k
+
+
+@pytest.mark.parametrize("lines,words", [
+    ('between = ["body", "wheel"]\ndirection = "vertical"\nk = "k_s"\n'
+     f'network = "{MAXWELL}"\n', ["network", "k"]),
+    ('between = ["body", "wheel"]\ndirection = "vertical"\nnetwork = "parallel(spring(k_q), '
+     'damper(1))"\n', ["k_q"]),
+    ('between = ["body", "wheel"]\ndirection = "vertical"\nnetwork = 3\n', ["network"]),
+    ('between = ["body", "wheel"]\ndirection = "vertical"\nnetwork = "series(spring(1)"\n',
+     ["network"]),
+])
+def test_a_bad_network_key_is_one_line_naming_the_file(tmp_path, lines, words):
+    path = _quarter_car_file(tmp_path, lines)
+    p = _cli("evaluate", "--vehicle", path)
+    assert p.returncode == 2, p.stderr
+    assert p.stderr.count("\n") == 1 and p.stdout == "", p.stderr
+    assert "car.toml" in p.stderr and "suspension" in p.stderr, p.stderr
+    for w in words:
+        assert w in p.stderr, (w, p.stderr)
