@@ -12,13 +12,11 @@ import sympy as sp
 from ridecomfort import networks, symbolic
 from ridecomfort.cli import main
 from ridecomfort.vehicles import load
+from test_network_engines import MAXWELL, NING, SEAT_S4 as SEAT      # issue 14's acceptance
+from test_symbolic_vehicles import _assert_equal, _random_parameters
 
-NAMES = ("M", "C", "K", "Kf", "Cf", "Mf")
-MAXWELL = "parallel(spring(20000), series(spring(40000), damper(2000)))"
-NING = "parallel(spring(20000), damper(1500), inerter(10), series(inerter(40), damper(800)))"
 S4 = "parallel(spring(k_s), series(damper(c_s), inerter(b_s)))"
 TYRE = "parallel(spring(k_t), damper(300))"
-SEAT = "parallel(spring(7961.6), damper(788), series(damper(500), inerter(60)))"
 CASES = {
     "quarter car, Maxwell suspension": ("quarter_car", {"suspension": MAXWELL}),
     "quarter car, Ning's device": ("quarter_car", {"suspension": NING}),
@@ -29,32 +27,6 @@ CASES = {
         "quarter_car", {"tyre": "parallel(spring(k_t), series(damper(300), spring(3e5)))"}),
     "truck, seat network": ("tractor_semitrailer", {"seat vertical": SEAT}),
 }
-
-
-def _random_parameters(vehicle, rng):
-    """Valid random values of the independent parameters: lengths moved by up to 0.5 m,
-    inertances 1-50 kg (non-zero: S4's inerter is in series), ratios kept, others scaled
-    by 0.5-2."""
-    values = {}
-    for name, spec in vehicle.specs.items():
-        if spec.kind == "length":
-            values[name] = spec.default + rng.uniform(-0.5, 0.5)
-        elif spec.kind == "inertance":
-            values[name] = rng.uniform(1.0, 50.0)
-        elif spec.kind == "ratio":
-            values[name] = spec.default
-        else:
-            values[name] = spec.default * rng.uniform(0.5, 2.0)
-    return vehicle.parameters(**values)
-
-
-def _assert_equal(vehicle, params):
-    model = vehicle.model(params)
-    mats = model.matrices()
-    for name, sym in zip(NAMES, symbolic.numeric(params, vehicle)):
-        num = getattr(mats, name)
-        scale = max(np.abs(num).max(), 1e-300)
-        np.testing.assert_allclose(sym, num, rtol=1e-12, atol=1e-12 * scale, err_msg=name)
 
 
 @pytest.mark.parametrize("case", CASES)
@@ -70,7 +42,8 @@ def test_derivation_with_networks_equals_the_numeric_model(case):
                   else vehicle.parameters())
     rng = np.random.default_rng(7)
     for _ in range(3 if name == "tractor_semitrailer" else 10):
-        _assert_equal(vehicle, _random_parameters(vehicle, rng))
+        # inertances > 0: S4's inerter is in series (0 leaves its node held by nothing)
+        _assert_equal(vehicle, _random_parameters(vehicle, rng, inertance=(1.0, 50.0)))
 
 
 def test_tyre_network_case_has_no_internal_node_but_road_damping():

@@ -18,15 +18,15 @@ VEHICLES = (*builtin_names(), *(str(p) for p in sorted(FILES.glob("*.toml"))))
 NAMES = ("M", "C", "K", "Kf", "Cf", "Mf")
 
 
-def _random_parameters(vehicle, rng):
+def _random_parameters(vehicle, rng, inertance=(0.0, 50.0)):
     """Valid random values of the independent parameters: positive kinds scaled by 0.5-2,
-    inertances 0-50 kg, lengths moved by up to 0.5 m."""
+    inertances in ``inertance`` [kg] (0-50), lengths moved by up to 0.5 m."""
     values = {}
     for name, spec in vehicle.specs.items():
         if spec.kind == "length":
             values[name] = spec.default + rng.uniform(-0.5, 0.5)
         elif spec.kind == "inertance":
-            values[name] = rng.uniform(0.0, 50.0)
+            values[name] = rng.uniform(*inertance)
         elif spec.kind == "ratio":
             values[name] = spec.default
         else:

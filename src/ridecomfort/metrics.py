@@ -348,8 +348,25 @@ def impedance_power(k, c, b, w) -> np.ndarray:
     return (k - w**2 * b) ** 2 + (w * c) ** 2
 
 
+class _ForceLaw:
+    """What both force laws share: |Z(j w)|^2 from :meth:`impedance`."""
+
+    def impedance_power(self, w, configs=None) -> np.ndarray:
+        """|Z(j w)|^2 [(N/m)^2], shape (b, nf) (or (len(configs), nf)).
+
+        Parameters
+        ----------
+        w : ndarray
+            Angular frequencies [rad/s], (nf,).
+        configs : array_like of int, optional
+            Configurations of the flattened batch (default all).
+        """
+        Z = self.impedance(w, configs)
+        return Z.real ** 2 + Z.imag ** 2
+
+
 @dataclass(frozen=True)
-class StrutLaw:
+class StrutLaw(_ForceLaw):
     """The force law of a parallel strut, flattened over the model's batch.
 
     Attributes
@@ -379,22 +396,9 @@ class StrutLaw:
         sel = slice(None) if configs is None else np.asarray(configs)
         return impedance(self.k[sel, None], self.c[sel, None], self.b[sel, None], w)
 
-    def impedance_power(self, w, configs=None) -> np.ndarray:
-        """|Z(j w)|^2 [(N/m)^2], shape (b, nf) (or (len(configs), nf)).
-
-        Parameters
-        ----------
-        w : ndarray
-            Angular frequencies [rad/s], (nf,).
-        configs : array_like of int, optional
-            Configurations of the flattened batch (default all).
-        """
-        sel = slice(None) if configs is None else np.asarray(configs)
-        return impedance_power(self.k[sel, None], self.c[sel, None], self.b[sel, None], w)
-
 
 @dataclass(frozen=True)
-class NetworkLaw:
+class NetworkLaw(_ForceLaw):
     """The force law of a network element: F = Z(j w) D with Z its dynamic stiffness, the
     Schur complement of its internal nodes (:meth:`ridecomfort.model.NetworkTerm.impedance`).
 
@@ -422,19 +426,6 @@ class NetworkLaw:
         w = np.asarray(w, dtype=float)
         Z = self.term.impedance(w, self.batch).reshape(-1, w.size)
         return Z if configs is None else Z[np.asarray(configs)]
-
-    def impedance_power(self, w, configs=None) -> np.ndarray:
-        """|Z(j w)|^2 [(N/m)^2], shape (b, nf) (or (len(configs), nf)).
-
-        Parameters
-        ----------
-        w : ndarray
-            Angular frequencies [rad/s], (nf,).
-        configs : array_like of int, optional
-            Configurations of the flattened batch (default all).
-        """
-        Z = self.impedance(w, configs)
-        return Z.real ** 2 + Z.imag ** 2
 
 
 def force_elements(model) -> dict:
