@@ -25,7 +25,8 @@ ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
 
 VOLATILE = (re.compile(r"\bin \d+(\.\d+)? s\b"),
-            re.compile(r"\(\d[\d ]* configuration-speeds/s\)"))
+            re.compile(r"\(\d[\d ]* configuration-speeds/s\)"),
+            re.compile(r"\(\d+/s\)"))
 ELLIPSIS = re.compile(r"^\s*\.\.\.(\s+\(.*\))?\s*$")
 
 

@@ -28,8 +28,8 @@ __all__ = ["TRACEBACK_ENV", "VERBS", "build_parser", "Terminated", "traceback_wa
 TRACEBACK_ENV = "RIDECOMFORT_TRACEBACK"
 
 #: Verb modules, in the order ``--help`` lists them.
-VERBS = ("reproduce", "evaluate", "study", "sweep", "simulate", "assess", "verify", "derive",
-         "parameters", "vehicles")
+VERBS = ("reproduce", "evaluate", "study", "sweep", "optimize", "simulate", "assess", "verify",
+         "derive", "parameters", "vehicles")
 
 
 class _Parser(argparse.ArgumentParser):

@@ -26,7 +26,7 @@ from ..gravity import STANDARD_GRAVITY
 from ..iso8608 import Road
 __all__ = ["MAX_EVALUATIONS", "RATE_PER_PROCESS", "MAX_WORKERS_PER_CORE", "WORKER_BYTES",
            "WORKER_GRACE", "evaluate_chunk", "local_processes", "available_memory", "check_size",
-           "run_chunks", "run_sweep"]
+           "run_chunks", "run_sweep", "task_base", "ChunkRunner"]
 
 from .spec import SweepSpec, _derived_targets, _one_line, _unit_samples, design_points, \
     parameter_values, vehicle_for
@@ -45,16 +45,29 @@ WORKER_BYTES = 256 << 20
 
 
 # -------------------------------------------------------------------------------- execution
-def _tasks(spec: SweepSpec, unit):
-    """Chunks of the sweep as small picklable dicts of parameter arrays, generated lazily."""
-    n, size = spec.n_configurations, spec.chunk_size
-    base = {"speeds": [iso8608.kmh(v) for v in spec.speeds_kmh],
+def task_base(spec: SweepSpec) -> dict:
+    """What every chunk of ``spec`` shares (speeds [m/s], road Gd(n0) [m^3], waviness, breaks,
+    gravity [m/s^2], tolerance, the vehicle): a chunk's task adds ``start``, ``stop`` and its
+    parameter ``values`` [SI] (:func:`evaluate_chunk`).
+
+    Parameters
+    ----------
+    spec : SweepSpec
+        The validated sweep (or an optimisation's, :mod:`ridecomfort.design`).
+    """
+    return {"speeds": [iso8608.kmh(v) for v in spec.speeds_kmh],
             "gd0": [iso8608.road_class(c).gd0 for c in spec.road_classes],
             "waviness": spec.road_waviness, "breaks": spec.road_breaks,
             "axle_positions": spec.axle_positions,
             "gravity": STANDARD_GRAVITY if spec.gravity else 0.0,
             "tol": spec.tol, "report": sorted(_derived_targets(spec)),
             "vehicle": vehicle_for(spec)}         # pickled by reference (module functions)
+
+
+def _tasks(spec: SweepSpec, unit):
+    """Chunks of the sweep as small picklable dicts of parameter arrays, generated lazily."""
+    n, size = spec.n_configurations, spec.chunk_size
+    base = task_base(spec)
     for start in range(0, n, size):
         values = parameter_values(spec, design_points(spec, start, start + size, unit))
         yield {**base, "start": start, "stop": min(start + size, n), "values": values}
@@ -200,7 +213,8 @@ def _in_worker_import() -> bool:
     return bool(getattr(multiprocessing.current_process(), "_inheriting", False))
 
 
-def run_chunks(executor: Executor, tasks, bar, window: int, on_wait=None):
+def run_chunks(executor: Executor, tasks, bar, window: int, on_wait=None,
+               keep_open: bool = False):
     """Chunk results from any :class:`concurrent.futures.Executor`, in the order they finish.
 
     At most ``window`` chunks are in flight: each finished one is yielded (its warnings issued in
@@ -226,6 +240,9 @@ def run_chunks(executor: Executor, tasks, bar, window: int, on_wait=None):
         Most chunks in flight.
     on_wait : callable, optional
         ``on_wait(done)``, called while no chunk finishes; may raise to end the sweep.
+    keep_open : bool
+        Leave the executor running when the chunks are done (an optimiser's generations share
+        one pool); it is still stopped if anything ends the run early.
     """
     queue = iter(tasks)
     # range first: zip must not pull a task from the queue that it then drops
@@ -250,7 +267,8 @@ def run_chunks(executor: Executor, tasks, bar, window: int, on_wait=None):
     except BaseException:
         _stop_executor(executor, pending)
         raise
-    executor.shutdown(wait=True)
+    if not keep_open:
+        executor.shutdown(wait=True)
 
 
 class _InProcess(Executor):
@@ -534,6 +552,63 @@ def _run_dask(tasks, client, bar, grace: float | None = None):
     except (KilledWorker, CancelledError) as exc:
         raise RunError(f"the Dask cluster lost a chunk ({type(exc).__name__}: "
                        f"{_one_line(exc)}); nothing was written") from None
+
+
+class ChunkRunner:
+    """One executor for many rounds of chunks (an optimiser's generations): in this process
+    (``workers`` 1), a process pool kept between rounds, or a Dask cluster, as :func:`run_sweep`
+    runs them. Use as a context manager; :meth:`run` yields a round's chunk results.
+
+    Parameters
+    ----------
+    workers : int
+        Local processes [-] (1: in this process); not used with ``scheduler``.
+    scheduler : str or dask.distributed.Client, optional
+        A Dask distributed cluster's address (or client).
+    scheduler_timeout : float
+        Seconds to wait for the scheduler [s].
+    """
+
+    def __init__(self, workers: int = 1, scheduler=None, scheduler_timeout: float = 10.0):
+        self.workers, self.client, self.owned, self.executor = max(1, int(workers)), None, False, None
+        if scheduler is not None:
+            self.client, self.owned = _connect(scheduler, scheduler_timeout)
+            self.executor = _DaskExecutor(self.client)
+        elif self.workers > 1:
+            if _in_worker_import():
+                raise RideComfortError("an optimisation was started while a worker imported "
+                                       f"your script: {_GUARD_ADVICE}")
+            self.executor = _process_pool(self.workers)
+        else:
+            self.executor = _InProcess()
+
+    def run(self, tasks, bar):
+        """The chunk results of ``tasks`` (:func:`evaluate_chunk`), in the order they finish.
+
+        Parameters
+        ----------
+        tasks : iterable of dict
+            The chunks' tasks.
+        bar : tqdm
+            Progress bar, advanced by configurations.
+        """
+        if self.client is not None:
+            watch = _ClusterWatch(self.client, WORKER_GRACE, bar.total)
+            window = max(2, 2 * _cluster_threads(self.client)[0])
+            return run_chunks(self.executor, tasks, bar, window, watch.check, keep_open=True)
+        window = 1 if self.workers <= 1 else 2 * self.workers
+        return run_chunks(self.executor, tasks, bar, window, keep_open=True)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        if isinstance(self.executor, ProcessPoolExecutor):
+            (_stop_pool(self.executor) if exc[0] is not None
+             else self.executor.shutdown(wait=True))
+        if self.owned:
+            self.client.close()
+        return False
 
 
 def run_sweep(spec: SweepSpec, *, workers: int | None = None, scheduler=None,

@@ -32,7 +32,7 @@ from ..vehicles.tractor_semitrailer import SPECS, default_parameters, tractor_se
 
 __all__ = ["DESIGNS", "DERIVED", "DEFAULT_CHUNK", "MAX_CHUNK", "MAX_DIMENSION_VALUES",
            "SweptVehicle", "VehicleRef", "vehicle_for", "Dimension", "SweepSpec", "load_spec",
-           "parse_spec", "design_points", "parameter_values"]
+           "parse_spec", "spec_from_table", "design_points", "parameter_values"]
 
 DESIGNS = ("grid", "lhs", "sobol")
 
@@ -321,7 +321,22 @@ def parse_spec(text: str, source: str = "<spec>") -> SweepSpec:
     source : str
         Names it in messages.
     """
-    table = parse_toml(text, f"sweep spec {source}")
+    return spec_from_table(parse_toml(text, f"sweep spec {source}"), text, source)
+
+
+def spec_from_table(table: dict, text: str, source: str = "<spec>") -> SweepSpec:
+    """The :class:`SweepSpec` of a parsed TOML table (:func:`parse_spec` without the parsing;
+    ``ridecomfort optimize`` builds its variables' spec through it).
+
+    Parameters
+    ----------
+    table : dict
+        The spec's TOML table.
+    text : str
+        Its text (kept in the result's ``source``).
+    source : str
+        Names it in messages.
+    """
     _check_keys(table, _TOP_KEYS, f"sweep spec {source}")
     design = table.get("design", "grid")
     if design not in DESIGNS:

@@ -1,0 +1,45 @@
+"""Design, not only analysis: constrained single- and multi-objective optimisation of any
+vehicle's parameters (network parameters included) over its operating conditions.
+
+An optimisation spec (:mod:`ridecomfort.design.spec`) names the variables and their bounds, the
+objectives (metrics to minimise or maximise) and constraints (bounds on metrics, met in every
+condition), the speeds and road classes, and how the conditions combine. Each generation of the
+search is one batch of the frequency engine (:mod:`ridecomfort.design.problem`); one objective
+is searched by differential evolution with a local polish, several by NSGA-II
+(:mod:`ridecomfort.design.search`); :mod:`ridecomfort.design.report` writes the designs, a
+Pareto plot and a summary.
+"""
+from __future__ import annotations
+
+import sys
+
+from ..sweep.run import ChunkRunner
+from .problem import DesignProblem
+from .search import OptimizeResult, search
+from .spec import Constraint, OptimizeSpec, load_optimize_spec, parse_optimize_spec
+
+__all__ = ["OptimizeSpec", "Constraint", "OptimizeResult", "DesignProblem", "load_optimize_spec",
+           "parse_optimize_spec", "optimize"]
+
+
+def optimize(spec: OptimizeSpec, *, workers: int = 1, scheduler=None,
+             progress: bool = False) -> OptimizeResult:
+    """Search the spec's design space; see :mod:`ridecomfort.design.search`.
+
+    Parameters
+    ----------
+    spec : OptimizeSpec
+        From :func:`load_optimize_spec` or :func:`parse_optimize_spec`.
+    workers : int
+        Local processes for the chunks [-] (1: in this process); not used with ``scheduler``.
+    scheduler : str or dask.distributed.Client, optional
+        A Dask distributed cluster's address (``"tcp://HOST:PORT"``) or client.
+    progress : bool
+        A tqdm progress bar of designs evaluated on stderr.
+    """
+    from tqdm import tqdm
+
+    with ChunkRunner(workers, scheduler) as runner, \
+            tqdm(total=None, unit="design", file=sys.stderr, disable=not progress,
+                 desc="optimize", dynamic_ncols=True) as bar:
+        return search(DesignProblem(spec, runner, bar))

@@ -1,0 +1,201 @@
+"""An optimisation problem as batches: a population of designs -> objectives and constraint
+violations, every design evaluated by the frequency engine in every condition at once.
+
+A population is one sweep of the spec's vehicle (:func:`ridecomfort.sweep.evaluate_chunk`: the
+update engine on a batch that varies a few elements, the modal engine otherwise; road classes
+as exact rescalings of RMS values), in chunks on this process, a process pool or a Dask cluster
+(:class:`ridecomfort.sweep.run.ChunkRunner`). The search works on the unit cube of the variables
+(log-uniform ones in log), so that a variable's scale does not steer it.
+
+Objectives are minimised (a ``"max"`` objective as its negative); a constraint's violation is
+normalised by its bound, ``(value - hi) / |hi|`` and ``(lo - value) / |lo|`` (1 where the bound
+is 0), <= 0 where it holds, the largest over the conditions.
+"""
+from __future__ import annotations
+
+
+import numpy as np
+
+from ..sweep.run import ChunkRunner, task_base
+from ..sweep.spec import parameter_values
+from .spec import OptimizeSpec
+
+__all__ = ["DesignProblem"]
+
+
+class DesignProblem:
+    """Batches of designs of an :class:`OptimizeSpec`, evaluated and counted.
+
+    Parameters
+    ----------
+    spec : OptimizeSpec
+        The validated problem.
+    runner : ChunkRunner
+        Where the chunks run.
+    progress : tqdm, optional
+        Advanced by designs evaluated.
+    """
+
+    def __init__(self, spec: OptimizeSpec, runner: ChunkRunner, progress=None):
+        self.spec, self.runner, self.progress = spec, runner, progress
+        self.dims = spec.sweep.dimensions
+        self.base = task_base(spec.sweep)
+        self.evaluations = 0
+        self.units: dict = {}
+
+    @property
+    def n_var(self) -> int:
+        """Number of variables [-]."""
+        return len(self.dims)
+
+    @property
+    def n_constraints(self) -> int:
+        """Number of constraint columns [-] (a metric bounded on both sides has two)."""
+        return sum(np.isfinite(c.hi) + np.isfinite(c.lo) for c in self.spec.constraints)
+
+    # ---------------------------------------------------------------- unit cube <-> values
+    def values(self, u: np.ndarray) -> np.ndarray:
+        """Variables' values [their units] of unit-cube points ``u`` (n, n_var) [-].
+
+        Parameters
+        ----------
+        u : ndarray
+            Points in [0, 1]^n_var [-].
+        """
+        u = np.clip(np.atleast_2d(np.asarray(u, dtype=float)), 0.0, 1.0)
+        out = np.empty_like(u)
+        for j, d in enumerate(self.dims):
+            lo, hi = d.bounds
+            out[:, j] = (np.exp(np.log(lo) + u[:, j] * (np.log(hi) - np.log(lo))) if d.log
+                         else lo + u[:, j] * (hi - lo))
+        return out
+
+    def unit(self, x: np.ndarray) -> np.ndarray:
+        """Unit-cube points [-] of variables' values ``x`` (n, n_var) [their units].
+
+        Parameters
+        ----------
+        x : ndarray
+            Values of the variables [their units].
+        """
+        x = np.atleast_2d(np.asarray(x, dtype=float))
+        out = np.empty_like(x)
+        for j, d in enumerate(self.dims):
+            lo, hi = d.bounds
+            out[:, j] = ((np.log(x[:, j]) - np.log(lo)) / (np.log(hi) - np.log(lo)) if d.log
+                         else (x[:, j] - lo) / (hi - lo))
+        return out
+
+    # --------------------------------------------------------------------------- evaluation
+    def metrics(self, x: np.ndarray) -> dict:
+        """Every metric of designs ``x`` (n, n_var) [variables' units] in every condition:
+        {name: (n, n_speeds, n_roads)} [SI].
+
+        Parameters
+        ----------
+        x : ndarray
+            Values of the variables [their units].
+        """
+        x = np.atleast_2d(np.asarray(x, dtype=float))
+        n = x.shape[0]
+        points = {d.name: x[:, j] for j, d in enumerate(self.dims)}
+        values = parameter_values(self.spec.sweep, points)
+        size = self.spec.sweep.chunk_size
+        tasks = ({**self.base, "start": s, "stop": min(s + size, n),
+                  "values": {k: v[s:s + size] for k, v in values.items()}}
+                 for s in range(0, n, size))
+        out = None
+        bar = self.progress if self.progress is not None else _NoBar(n)
+        for res in self.runner.run(tasks, bar):
+            if out is None:
+                out = {k: np.empty((n,) + v.shape[1:]) for k, v in res["metrics"].items()}
+                self.units = res["units"]
+            for k, v in res["metrics"].items():
+                out[k][res["start"]:res["stop"]] = v
+        self.evaluations += n
+        return out
+
+    def combined(self, metrics: dict, name: str, sense: str) -> np.ndarray:
+        """A metric over the conditions as the spec combines it (worst or weighted) [SI], (n,).
+
+        Parameters
+        ----------
+        metrics : dict
+            From :meth:`metrics`.
+        name : str
+            The metric.
+        sense : {"min", "max"}
+            The objective's sense (which condition is the worst).
+        """
+        v = metrics[name].reshape(metrics[name].shape[0], -1)
+        if self.spec.weights is not None:
+            return v @ self.spec.weights
+        return v.max(axis=1) if sense == "min" else v.min(axis=1)
+
+    def objectives(self, metrics: dict) -> np.ndarray:
+        """(n, n_obj) objective values to minimise (a "max" objective negated) [SI].
+
+        Parameters
+        ----------
+        metrics : dict
+            From :meth:`metrics`.
+        """
+        cols = [self.combined(metrics, m, s) * (1.0 if s == "min" else -1.0)
+                for m, s in self.spec.objectives]
+        return np.stack(cols, axis=1)
+
+    def violations(self, metrics: dict) -> np.ndarray:
+        """(n, n_constraints) normalised violations, <= 0 where a constraint holds [-].
+
+        Parameters
+        ----------
+        metrics : dict
+            From :meth:`metrics`.
+        """
+        cols = []
+        for c in self.spec.constraints:
+            v = metrics[c.metric].reshape(metrics[c.metric].shape[0], -1)
+            if np.isfinite(c.hi):
+                cols.append(((v - c.hi) / (abs(c.hi) or 1.0)).max(axis=1))
+            if np.isfinite(c.lo):
+                cols.append(((c.lo - v) / (abs(c.lo) or 1.0)).max(axis=1))
+        n = next(iter(metrics.values())).shape[0]
+        return np.stack(cols, axis=1) if cols else np.zeros((n, 0))
+
+    def design(self, x, metrics: dict, i: int) -> dict:
+        """Design ``i`` as plain data: its parameters [SI], each metric combined over the
+        conditions and per condition [SI], its largest violation [-].
+
+        Parameters
+        ----------
+        x : ndarray
+            Values of the variables [their units], (n, n_var).
+        metrics : dict
+            From :meth:`metrics`.
+        i : int
+            The design's row.
+        """
+        senses = dict(self.spec.objectives)
+        out = {"parameters": {d.name: float(x[i, j]) for j, d in enumerate(self.dims)},
+               "metrics": {k: float(self.combined({k: v[i:i + 1]}, k, senses.get(k, "min"))[0])
+                           for k, v in metrics.items()},
+               "by_condition": {k: v[i].reshape(-1).tolist() for k, v in metrics.items()}}
+        g = self.violations({k: v[i:i + 1] for k, v in metrics.items()})
+        out["violation"] = float(max(g.max(initial=0.0), 0.0))
+        return out
+
+
+class _NoBar:
+    """A stand-in for tqdm when there is no progress bar."""
+
+    def __init__(self, total: int):
+        self.total = total
+
+    def update(self, n: int) -> None:
+        """Nothing to show.
+
+        Parameters
+        ----------
+        n : int
+            Designs done [-].
+        """

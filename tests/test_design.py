@@ -1,0 +1,207 @@
+"""ridecomfort.design and ``ridecomfort optimize``: the optimum of a two-variable problem against
+a dense grid, fronts non-dominated and feasible, seeds reproducible, local processes and Dask
+identical to this process, an infeasible problem said so, bad specs refused in one line."""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import ridecomfort as rc
+from ridecomfort import design
+from ridecomfort.errors import RideComfortError
+from ridecomfort.sweep.run import ChunkRunner
+from ridecomfort.vehicles import load
+
+QUARTER = """
+vehicle = "quarter_car"
+seed = 3
+speeds_kmh = [60]
+road_classes = ["A"]
+generations = {generations}
+[variables]
+k_s = {{ min = 5000, max = 60000, log = true }}
+c_s = {{ min = 300, max = 6000 }}
+[objectives]
+body_vertical_wrms = "min"
+[constraints]
+suspension_deflection_rms = {{ max = {travel} }}
+"""
+
+FRONT = """
+vehicle = "quarter_car"
+seed = 5
+speeds_kmh = [60, 90]
+road_classes = ["A", "B"]
+population = 24
+generations = 12
+[variables]
+k_s = { min = 5000, max = 60000, log = true }
+c_s = { min = 300, max = 6000 }
+[objectives]
+body_vertical_wrms = "min"
+suspension_deflection_rms = "min"
+[constraints]
+tyre_load_rms = { max = 900 }
+"""
+
+
+def _quarter(travel=0.004, generations=30):
+    return design.parse_optimize_spec(QUARTER.format(travel=travel, generations=generations))
+
+
+def _metrics(k_s, c_s, speed=60 / 3.6, road="A"):
+    model = load("quarter_car").model(k_s=np.asarray(k_s, float), c_s=np.asarray(c_s, float))
+    return rc.evaluate(model, speed, rc.Road.iso(road), engine="direct").metrics
+
+
+def test_single_objective_optimum_agrees_with_a_dense_grid():
+    """Two variables: the optimiser's design is feasible and at least as good as the best
+    feasible point of a 60 x 60 grid over the same bounds (within the grid's resolution), and
+    an independent evaluation (the direct engine, built here) confirms its metrics."""
+    spec = _quarter()
+    res = design.optimize(spec)
+    assert res.feasible
+    k, c = res.best["parameters"]["k_s"], res.best["parameters"]["c_s"]
+    again = _metrics(k, c)
+    assert float(again["body_vertical_wrms"]) == pytest.approx(
+        res.best["metrics"]["body_vertical_wrms"], rel=1e-6)
+    assert float(again["suspension_deflection_rms"]) <= 0.004 * (1 + 1e-6)
+    K, C = np.meshgrid(np.geomspace(5000, 60000, 60), np.linspace(300, 6000, 60))
+    grid = _metrics(K.ravel(), C.ravel())
+    ok = grid["suspension_deflection_rms"] <= 0.004
+    best_grid = float(np.min(grid["body_vertical_wrms"][ok]))
+    assert res.best["metrics"]["body_vertical_wrms"] <= best_grid * (1 + 1e-3)
+    assert res.best["metrics"]["body_vertical_wrms"] >= best_grid * 0.9     # the same optimum
+
+
+def test_same_seed_same_result_and_processes_change_nothing():
+    spec = _quarter(generations=8)
+    a = design.optimize(spec)
+    b = design.optimize(spec)
+    c = design.optimize(spec, workers=2)
+    assert a.best == b.best == c.best
+    assert a.evaluations == b.evaluations == c.evaluations
+
+
+def test_dask_cluster_gives_the_same_result():
+    distributed = pytest.importorskip("dask.distributed")
+    spec = _quarter(generations=5)
+    serial = design.optimize(spec)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
+                                  dashboard_address=None) as cluster:
+        dask = design.optimize(spec, scheduler=cluster.scheduler_address)
+    assert dask.best == serial.best
+
+
+def test_front_is_non_dominated_and_feasible():
+    spec = design.parse_optimize_spec(FRONT)
+    res = design.optimize(spec)
+    assert res.feasible and len(res.front) > 3
+    F = np.array([[d["metrics"]["body_vertical_wrms"], d["metrics"]["suspension_deflection_rms"]]
+                  for d in res.front])
+    for i in range(len(F)):
+        dominated = np.all(F <= F[i], axis=1) & np.any(F < F[i], axis=1)
+        assert not dominated.any(), i
+    for d in res.front:
+        assert d["violation"] == 0.0
+        assert max(d["by_condition"]["tyre_load_rms"]) <= 900.0
+    # the worst condition is what is combined: 90 km/h on class B here
+    d = res.front[0]
+    assert d["metrics"]["body_vertical_wrms"] == max(d["by_condition"]["body_vertical_wrms"])
+    # the trade-off: comfort bought with travel
+    assert np.all(np.diff(F[:, 0]) >= 0) and np.all(np.diff(F[:, 1]) <= 0)
+
+
+def test_an_infeasible_problem_says_so_and_gives_the_least_violating_design():
+    spec = _quarter(travel=0.0001, generations=5)
+    res = design.optimize(spec)
+    assert not res.feasible
+    assert res.best["violation"] > 0
+    # the least violating: the stiffest, most damped suspension travels least
+    assert res.best["metrics"]["suspension_deflection_rms"] > 0.0001
+
+
+def test_weights_combine_the_conditions():
+    spec = design.parse_optimize_spec(FRONT.replace(
+        'road_classes = ["A", "B"]', 'road_classes = ["A", "B"]\ncombine = { weights = [1, 0, 0, 0] }'))
+    prob = design.DesignProblem(spec, ChunkRunner())
+    x = np.array([[20000.0, 1500.0]])
+    m = prob.metrics(x)
+    assert prob.combined(m, "body_vertical_wrms", "min")[0] == pytest.approx(
+        m["body_vertical_wrms"][0, 0, 0])                    # the first condition alone
+    assert m["body_vertical_wrms"][0, 0, 0] == pytest.approx(
+        float(_metrics(20000.0, 1500.0)["body_vertical_wrms"]), rel=1e-6)
+
+
+# ------------------------------------------------------------------------------ command line
+def _cli(*argv, cwd):
+    return subprocess.run([sys.executable, "-m", "ridecomfort", "optimize", *argv],
+                          capture_output=True, text=True, cwd=cwd)
+
+
+def test_optimize_json_and_files(tmp_path):
+    spec = tmp_path / "seat.toml"
+    spec.write_text(QUARTER.format(travel=0.004, generations=10))
+    p = _cli(str(spec), "--json", "--out", "res", "--no-progress", cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    out = json.loads(p.stdout)
+    assert out["feasible"] is True and out["evaluations"] > 0
+    assert set(out["best"]["parameters"]) == {"k_s", "c_s"}
+    assert out["best"]["metrics"]["suspension_deflection_rms"] <= 0.004 * (1 + 1e-9)
+    for name in ("designs.nc", "designs.csv", "pareto.png", "summary.md", "result.json"):
+        assert (tmp_path / "res" / name).stat().st_size > 0, name
+    assert "k_s [N/m]" in (tmp_path / "res" / "designs.csv").read_text()
+
+
+BAD = [
+    ("[variables]\nk_x = { min = 1, max = 2 }\n[objectives]\nbody_vertical_wrms = \"min\"\n",
+     "unknown parameter 'k_x'"),
+    ("[variables]\nk_s = { min = 2, max = 1 }\n[objectives]\nbody_vertical_wrms = \"min\"\n",
+     "min = 2 must be < max = 1"),
+    ("[variables]\nk_s = { min = 1000, max = 2000 }\n", "needs an [objectives] table"),
+    ("[variables]\nk_s = { min = 1000, max = 2000 }\n[objectives]\nbody_wrms = \"min\"\n",
+     "unknown metric 'body_wrms'"),
+    ("[variables]\nk_s = { min = 1000, max = 2000 }\n[objectives]\nbody_vertical_wrms = \"min\"\n"
+     "[constraints]\ntravel = { max = 1 }\n", "unknown metric 'travel'"),
+    ("[variables]\nk_s = { min = 1000, max = 2000 }\n[fixed]\nk_s = 1500\n[objectives]\n"
+     "body_vertical_wrms = \"min\"\n", "k_s is both swept and fixed"),
+    ("[variables]\nk_s = { min = 1000, max = 2000 }\n[objectives]\nbody_vertical_wrms = \"lo\"\n",
+     '"min" or "max"'),
+    ("[variables]\nk_s = [1, 2]\n[objectives]\nbody_vertical_wrms = \"min\"\n",
+     "give bounds"),
+    ("[variables\n", "optimisation spec"),
+]
+
+
+@pytest.mark.parametrize("text,words", BAD, ids=[w for _, w in BAD])
+def test_bad_specs_are_one_line_exit_2_nothing_written(text, words, tmp_path):
+    spec = tmp_path / "bad.toml"
+    spec.write_text('vehicle = "quarter_car"\n' + text)
+    p = _cli(str(spec), "--out", "res", cwd=tmp_path)
+    assert p.returncode == 2, p.stderr
+    assert p.stderr.count("\n") == 1 and p.stdout == "", p.stderr
+    assert words in p.stderr, (words, p.stderr)
+    assert not (tmp_path / "res").exists()
+
+
+def test_library_refuses_bad_specs_with_ridecomfort_error():
+    with pytest.raises(RideComfortError, match="needs a \\[variables\\] table"):
+        design.parse_optimize_spec('[objectives]\nseat_vertical_wrms = "min"\n')
+
+
+def test_a_constraint_holds_in_every_condition():
+    """Two speeds and two road classes: the travel limit is active in the worst condition
+    (90 km/h, class B) and holds in all four, whatever the objective combines."""
+    spec = design.parse_optimize_spec(QUARTER.format(travel=0.012, generations=20).replace(
+        "speeds_kmh = [60]\nroad_classes = [\"A\"]",
+        "speeds_kmh = [60, 90]\nroad_classes = [\"A\", \"B\"]\ncombine = { weights = [1, 1, 1, 1] }"))
+    res = design.optimize(spec)
+    assert res.feasible
+    travel = res.best["by_condition"]["suspension_deflection_rms"]
+    assert max(travel) <= 0.012 * (1 + 1e-6)
+    assert max(travel) > 0.012 * 0.98                  # active: comfort wants more travel
+    assert min(travel) < 0.5 * max(travel)             # class A travels a quarter of B's
