@@ -57,7 +57,7 @@ def run(args) -> int:
     """
     from .. import design
     from ..design.report import result_json, write_outputs
-    from ..design.spec import metric_names
+    from ..design.spec import spec_units
 
     spec = design.load_optimize_spec(args.spec)          # a bad spec: one line, nothing run
     if args.out:
@@ -66,7 +66,7 @@ def run(args) -> int:
     result = design.optimize(spec, workers=args.workers, scheduler=args.scheduler,
                              progress=not args.no_progress)
     elapsed = time.perf_counter() - started
-    units = metric_names(spec.sweep)
+    units = spec_units(spec)
     paths = write_outputs(args.out, spec, result, units) if args.out else []
     if args.json:
         print_json({**result_json(spec, result, units), "seconds": elapsed,
@@ -80,7 +80,7 @@ def run(args) -> int:
     dims = {d.name: d.unit for d in spec.sweep.dimensions}
     for k, v in result.best["parameters"].items():
         print(f"    {k:<28s} {v:12.6g} {dims[k]}")
-    senses = dict(spec.objectives)
+    senses = {m: s for m, s, _ in spec.objectives}
     bounds = {c.metric: c for c in spec.constraints}
     for k, v in result.best["metrics"].items():
         note = (f"  ({senses[k]})" if k in senses else

@@ -112,6 +112,9 @@ class DesignProblem:
                 self.units = res["units"]
             for k, v in res["metrics"].items():
                 out[k][res["start"]:res["stop"]] = v
+        for name, _, expr in self.spec.objectives:       # expression objectives, per condition
+            if expr is not None:
+                out[name] = np.asarray(expr.evaluate({k: out[k] for k in expr.names}), float)
         self.evaluations += n
         return out
 
@@ -141,7 +144,7 @@ class DesignProblem:
             From :meth:`metrics`.
         """
         cols = [self.combined(metrics, m, s) * (1.0 if s == "min" else -1.0)
-                for m, s in self.spec.objectives]
+                for m, s, _ in self.spec.objectives]
         return np.stack(cols, axis=1)
 
     def violations(self, metrics: dict) -> np.ndarray:
@@ -175,7 +178,7 @@ class DesignProblem:
         i : int
             The design's row.
         """
-        senses = dict(self.spec.objectives)
+        senses = {m: s for m, s, _ in self.spec.objectives}
         out = {"parameters": {d.name: float(x[i, j]) for j, d in enumerate(self.dims)},
                "metrics": {k: float(self.combined({k: v[i:i + 1]}, k, senses.get(k, "min"))[0])
                            for k, v in metrics.items()},

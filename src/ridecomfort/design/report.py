@@ -35,7 +35,7 @@ def result_json(spec: OptimizeSpec, result: OptimizeResult, units: dict) -> dict
     """
     return {"best": result.best, "front": result.front, "evaluations": result.evaluations,
             "feasible": result.feasible, "method": result.method, "message": result.message,
-            "objectives": {m: s for m, s in spec.objectives},
+            "objectives": {m: (s if e is None else {s: e.text}) for m, s, e in spec.objectives},
             "constraints": {c.metric: {k: v for k, v in (("min", c.lo), ("max", c.hi))
                                        if np.isfinite(v)} for c in spec.constraints},
             "conditions": [{"speed_kmh": v, "road_class": r} for v, r in spec.conditions],
@@ -91,7 +91,8 @@ def summary_text(spec: OptimizeSpec, result: OptimizeResult, units: dict) -> str
              f"Vehicle {spec.sweep.vehicle.name}; conditions "
              + ", ".join(f"{v:g} km/h class {r}" for v, r in spec.conditions)
              + f" ({'worst condition' if spec.weights is None else 'weighted'}).", "",
-             "Objectives: " + ", ".join(f"{s} {m}" for m, s in spec.objectives) + ".",
+             "Objectives: " + ", ".join(f"{s} {m}" + (f" = {e.text}" if e is not None else "")
+                                        for m, s, e in spec.objectives) + ".",
              "Constraints: " + (", ".join(
                  f"{c.metric} " + " and ".join(f"{op} {v:g} {units.get(c.metric, '')}"
                                                for op, v in ((">=", c.lo), ("<=", c.hi))
@@ -128,7 +129,7 @@ def pareto_figure(spec: OptimizeSpec, result: OptimizeResult, units: dict):
 
     fig = Figure(figsize=(6.4, 4.4), layout="constrained")
     ax = fig.add_subplot()
-    names = [m for m, _ in spec.objectives]
+    names = [m for m, _, _ in spec.objectives]
     if len(names) >= 2:
         a, b = names[:2]
         xs = [f["metrics"][a] for f in result.front]

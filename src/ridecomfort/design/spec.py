@@ -15,7 +15,8 @@
     b_sz = { min = 0, max = 100 }
 
     [objectives]                             # one: single-objective; several: a Pareto front
-    seat_vertical_wrms = "min"
+    seat_vertical_wrms = "min"               # a metric, or a named expression of metrics:
+    # J = { min = "sqrt((seat_combined_wrms / 0.2113)**2 + (cab_deflection_rms / 0.00192)**2)" }
 
     [constraints]                            # bounds on metrics, met in every condition
     seat_vertical_deflection_rms = { max = 0.005 }
@@ -25,6 +26,10 @@ plus ``[fixed]``, ``[networks]``, ``gravity``, ``tol``, ``road_waviness``, ``roa
 (:mod:`ridecomfort.sweep`), whose machinery validates and evaluates the variables: the
 variables are a sweep's bounded parameters. Metrics are the vehicle's (``ridecomfort evaluate
 --vehicle ...`` prints them), in SI units.
+
+An expression objective is evaluated in each condition from that condition's metrics (the
+arithmetic of vehicle files, :mod:`ridecomfort.vehicles.expressions`: never ``eval``), then
+combined like a metric; its unit is "1" unless the expression says otherwise.
 
 How conditions combine: ``"worst"`` (default) takes, per design, the worst value of each
 objective over the conditions (the largest for ``"min"``, the smallest for ``"max"``);
@@ -43,9 +48,10 @@ from ..errors import ParameterError, RideComfortError
 from ..inputs import parse_toml, read_text_capped
 from ..parameters import suggest
 from ..sweep.spec import SweepSpec, spec_from_table, vehicle_for
+from ..vehicles.expressions import ExpressionError, parse as parse_expression
 
 __all__ = ["OptimizeSpec", "Constraint", "load_optimize_spec", "parse_optimize_spec",
-           "metric_names"]
+           "metric_names", "spec_units"]
 
 #: Keys of an optimisation spec of its own (the rest are a sweep spec's).
 _OWN_KEYS = ("variables", "objectives", "constraints", "combine", "population", "generations",
@@ -83,8 +89,8 @@ class OptimizeSpec:
     ----------
     sweep : SweepSpec
         The variables (its ``dimensions``: bounds, log), fixed values, vehicle, speeds, roads.
-    objectives : tuple of (str, str)
-        (metric, "min" or "max").
+    objectives : tuple of (str, str, Expression or None)
+        (name, "min" or "max", None for a metric or the expression of metrics it names).
     constraints : tuple of Constraint
         Bounds on metrics [SI].
     weights : ndarray or None
@@ -149,6 +155,19 @@ def metric_names(sweep: SweepSpec) -> dict:
     return names
 
 
+def spec_units(spec: OptimizeSpec) -> dict:
+    """{name: unit} of every metric of the spec's vehicle and of its expression objectives ("1").
+
+    Parameters
+    ----------
+    spec : OptimizeSpec
+        The problem.
+    """
+    units = metric_names(spec.sweep)
+    units.update({m: "1" for m, _, e in spec.objectives if e is not None})
+    return units
+
+
 def parse_optimize_spec(text: str, source: str = "<spec>") -> OptimizeSpec:
     """Validate an optimisation spec given as TOML text (the module docstring has the layout).
 
@@ -194,16 +213,41 @@ def parse_optimize_spec(text: str, source: str = "<spec>") -> OptimizeSpec:
 
 
 def _objectives(entry, known: dict) -> tuple:
+    """(name, sense, expression or None) per objective: a metric, or a name for an arithmetic
+    expression of metrics (``J = { min = "sqrt((a / 0.2)**2 + (d / 0.002)**2)" }``)."""
     if not isinstance(entry, dict) or not entry:
         raise RideComfortError('the spec needs an [objectives] table, e.g. seat_vertical_wrms = '
                                '"min" (one: a single optimum; several: a Pareto front)')
     out = []
     for name, sense in entry.items():
+        if isinstance(sense, dict):
+            out.append((name, *_expression_objective(name, sense, known)))
+            continue
         _known_metric(name, known, "[objectives]")
         if sense not in SENSES:
             raise RideComfortError(f'[objectives] {name}: "min" or "max", got {sense!r}')
-        out.append((name, sense))
+        out.append((name, sense, None))
     return tuple(out)
+
+
+def _expression_objective(name: str, entry: dict, known: dict) -> tuple:
+    if len(entry) != 1 or next(iter(entry)) not in SENSES:
+        raise RideComfortError(f'[objectives] {name}: an expression objective is {{ min = '
+                               f'"EXPRESSION" }} or {{ max = "EXPRESSION" }} of metrics, got '
+                               f"{entry!r}")
+    if name in known:
+        raise RideComfortError(f"[objectives] {name}: is a metric of the vehicle; give the "
+                               "expression another name")
+    sense, text = next(iter(entry.items()))
+    try:
+        expr = parse_expression(text)
+    except ExpressionError as exc:
+        raise RideComfortError(f"[objectives] {name}: {exc}") from None
+    if not isinstance(text, str) or not expr.names:
+        raise RideComfortError(f"[objectives] {name}: the expression uses no metric")
+    for metric in sorted(expr.names):
+        _known_metric(metric, known, f"[objectives] {name}")
+    return sense, expr
 
 
 def _constraints(entry, known: dict) -> tuple:
