@@ -5,8 +5,8 @@ One objective: :func:`scipy.optimize.differential_evolution` with ``vectorized=T
 whole population per call) and the constraints as a :class:`~scipy.optimize.NonlinearConstraint`
 (Lampinen's feasibility rules: a feasible design beats an infeasible one, two infeasible ones
 compare by violation; no penalty, so an infeasible design is never returned as feasible), then
-scipy's local polish (``trust-constr`` with constraints, L-BFGS-B without), kept only if it
-improves and stays feasible. Several objectives: pymoo's NSGA-II (Deb et al. 2002) with the
+a local polish: SLSQP from the best design with forward-difference gradients, each gradient
+one batch of n + 1 designs, kept only if the polished design is feasible and better. Several objectives: pymoo's NSGA-II (Deb et al. 2002) with the
 constraints as inequality constraints (constraint domination); the result is the non-dominated
 set of the last population, every member feasible, or, when none is, the least violating design.
 
@@ -57,28 +57,34 @@ class OptimizeResult:
 
 
 class _Memo:
-    """The last populations' objectives and violations by their unit-cube points, so that
-    scipy's separate calls of the objective and the constraints evaluate a population once."""
+    """Objectives and violations of the designs evaluated lately, by their unit-cube point, so
+    that a design is evaluated once: scipy asks for the constraints of a whole population and
+    then for the objective of its feasible part; only new rows go to the engine."""
 
-    def __init__(self, problem: DesignProblem, size: int = 4):
-        self.problem, self.size, self.store = problem, size, {}
+    def __init__(self, problem: DesignProblem, size: int = 4096):
+        self.problem, self.size, self.rows = problem, size, {}
 
     def __call__(self, U: np.ndarray):
-        U = np.atleast_2d(U)
-        if U.shape[0] == 0:              # scipy asks for no design when none is feasible
-            return (np.zeros((0, len(self.problem.spec.objectives))),
-                    np.zeros((0, self.problem.n_constraints)))
-        key = U.tobytes()
-        if key not in self.store:
-            m = self.problem.metrics(self.problem.values(U))
+        U = np.atleast_2d(np.asarray(U, dtype=float))
+        n_obj, n_con = len(self.problem.spec.objectives), self.problem.n_constraints
+        keys = [u.tobytes() for u in U]
+        todo = [k for k in dict.fromkeys(keys) if k not in self.rows]
+        if todo:
+            fresh = np.array([np.frombuffer(k) for k in todo])
+            m = self.problem.metrics(self.problem.values(fresh))
             F = self.problem.objectives(m)
             G = self.problem.violations(m)
             F = np.where(np.isfinite(F), F, np.inf)
             G = np.where(np.isfinite(G), G, np.inf)
-            if len(self.store) >= self.size:
-                self.store.pop(next(iter(self.store)))
-            self.store[key] = (F, G)
-        return self.store[key]
+            if len(self.rows) + len(todo) > self.size:
+                self.rows.clear()
+            for k, f, g in zip(todo, F, G):
+                self.rows[k] = (f, g)
+        if not keys:                     # scipy asks for no design when none is feasible
+            return np.zeros((0, n_obj)), np.zeros((0, n_con))
+        F = np.array([self.rows[k][0] for k in keys]).reshape(len(keys), n_obj)
+        G = np.array([self.rows[k][1] for k in keys]).reshape(len(keys), n_con)
+        return F, G
 
 
 def search(problem: DesignProblem) -> OptimizeResult:
@@ -118,9 +124,10 @@ def _single(problem: DesignProblem) -> OptimizeResult:
         res = differential_evolution(
             objective, [(0.0, 1.0)] * n, popsize=max(1, math.ceil(spec.population / n)),
             maxiter=spec.generations, seed=spec.seed, vectorized=True, updating="deferred",
-            constraints=constraints, polish=spec.polish,
+            constraints=constraints, polish=False,
             init="sobol" if n > 1 else "latinhypercube", tol=1e-6, atol=0.0)
-    x = problem.values(res.x)
+        u = _polish(memo, np.asarray(res.x, dtype=float)) if spec.polish else res.x
+    x = problem.values(u)
     metrics = problem.metrics(x)
     best = problem.design(x, metrics, 0)
     feasible = best["violation"] <= 0.0
@@ -129,6 +136,37 @@ def _single(problem: DesignProblem) -> OptimizeResult:
               + (", polished" if spec.polish else ""))
     return OptimizeResult(best, [best], problem.evaluations, feasible, method,
                           str(res.message))
+
+
+#: Forward-difference step of the polish's gradients on the unit cube [-].
+_STEP = 1e-6
+
+
+def _polish(memo: _Memo, u0: np.ndarray) -> np.ndarray:
+    """SLSQP from differential evolution's best ``u0`` with forward-difference gradients, each
+    gradient one batch of n + 1 designs; kept only if it is feasible and better (its own check,
+    on the design itself, not on scipy's word)."""
+    from scipy.optimize import minimize
+
+    n = u0.size
+
+    def batch(u):
+        steps = np.where(u + _STEP <= 1.0, _STEP, -_STEP)
+        U = np.vstack([u, u + np.diag(steps)])
+        F, G = memo(U)
+        return F[0, 0], (F[1:, 0] - F[0, 0]) / steps, G[0], (G[1:] - G[0]).T / steps
+
+    cons = ()
+    if memo.problem.n_constraints:
+        cons = ({"type": "ineq", "fun": lambda u: -batch(u)[2], "jac": lambda u: -batch(u)[3]},)
+    res = minimize(lambda u: batch(u)[0], u0, jac=lambda u: batch(u)[1], method="SLSQP",
+                   bounds=[(0.0, 1.0)] * n, constraints=cons,
+                   options={"maxiter": 100, "ftol": 1e-12})
+    u1 = np.clip(np.asarray(res.x, dtype=float), 0.0, 1.0)
+    (F0, G0), (F1, G1) = memo(u0[None]), memo(u1[None])
+    if np.all(G1 <= 0) and (F1[0, 0] < F0[0, 0] or np.any(G0 > 0)):
+        return u1
+    return u0
 
 
 def _multi(problem: DesignProblem) -> OptimizeResult:
