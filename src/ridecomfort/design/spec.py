@@ -48,6 +48,7 @@ from ..errors import ParameterError, RideComfortError
 from ..inputs import parse_toml, read_text_capped
 from ..parameters import suggest
 from ..sweep.spec import SweepSpec, spec_from_table, vehicle_for
+from ..sweep.spec import _integer as _count, _number as _finite     # one home for the checks
 from ..vehicles.expressions import ExpressionError, parse as parse_expression
 
 __all__ = ["OptimizeSpec", "Constraint", "load_optimize_spec", "parse_optimize_spec",
@@ -288,15 +289,3 @@ def _known_metric(name: str, known: dict, table: str) -> None:
     if name not in known:
         raise ParameterError(f"{table}: unknown metric {name!r}{suggest(name, known)}; the "
                              f"vehicle's metrics are {', '.join(known)}")
-
-
-def _finite(value, label: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise RideComfortError(f"{label} must be a finite number, got {value!r}")
-    return float(value)
-
-
-def _count(value, label: str, minimum: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
-        raise RideComfortError(f"{label} must be an integer >= {minimum}, got {value!r}")
-    return int(value)
