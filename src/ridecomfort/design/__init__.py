@@ -11,6 +11,7 @@ Pareto plot and a summary.
 """
 from __future__ import annotations
 
+import math
 import sys
 
 from ..sweep.run import ChunkRunner
@@ -39,7 +40,13 @@ def optimize(spec: OptimizeSpec, *, workers: int = 1, scheduler=None,
     """
     from tqdm import tqdm
 
+    n = len(spec.variables)
+    per_generation = (spec.population if len(spec.objectives) > 1
+                      else math.ceil(spec.population / n) * n)
+    total = per_generation * (spec.generations + 1)     # an estimate: a search may stop early
+    if len(spec.objectives) == 1 and spec.polish:
+        total += 30 * (n + 1)                           # the polish: a few dozen gradients
     with ChunkRunner(workers, scheduler) as runner, \
-            tqdm(total=None, unit="design", file=sys.stderr, disable=not progress,
+            tqdm(total=total, unit="design", file=sys.stderr, disable=not progress,
                  desc="optimize", dynamic_ncols=True) as bar:
         return search(DesignProblem(spec, runner, bar))
