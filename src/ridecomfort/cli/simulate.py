@@ -70,7 +70,9 @@ def register(sub) -> None:
     add_road_options(p)
     g = add_run_options(p, 2000.0, "the run lasts (length - axle span) / speed")
     g.add_argument("--spacing-m", type=float, default=0.05, metavar="M",
-                   help="road sample spacing [m] (default 0.05, Nyquist 10 cycles/m)")
+                   help="road sample spacing [m] (default 0.05, Nyquist 10 cycles/m; a damped "
+                        "tyre's load wants 0.01: its damper force is white up to the road's top "
+                        "frequency, and the straight lines between samples lose the top)")
     g.add_argument("--max-minutes", type=float, default=MAX_MINUTES, metavar="MIN",
                    help="refuse a run whose estimated time exceeds this [min] (default "
                         f"{MAX_MINUTES:g}; about 0.4 min per 100 km at 90 km/h and 1000 Hz)")
