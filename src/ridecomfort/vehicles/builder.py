@@ -18,6 +18,8 @@ adding ``theta_f (e_z r_x - e_x r_z)`` for the points' design separation r = p_1
 """
 from __future__ import annotations
 
+import ast
+
 import math
 from dataclasses import dataclass
 from functools import partial
@@ -241,6 +243,8 @@ class Vehicle:
         return VehicleFileError(f"vehicle file {self.description.source}: {where}: {message}")
 
     def _evaluate(self, expr, values, where: str):
+        if not expr.names and isinstance(expr.tree, ast.Constant):
+            return float(expr.tree.value)        # a number (finite: checked when parsed)
         try:
             value = expr.evaluate(values, NUMPY)
         except ExpressionError as exc:
