@@ -178,14 +178,24 @@ BAD = [
 
 
 @pytest.mark.parametrize("text,words", BAD, ids=[w for _, w in BAD])
-def test_bad_specs_are_one_line_exit_2_nothing_written(text, words, tmp_path):
+def test_bad_specs_are_one_line_exit_2_nothing_written(text, words, tmp_path, capsys):
+    from ridecomfort.cli import main
+
     spec = tmp_path / "bad.toml"
     spec.write_text('vehicle = "quarter_car"\n' + text)
-    p = _cli(str(spec), "--out", "res", cwd=tmp_path)
-    assert p.returncode == 2, p.stderr
-    assert p.stderr.count("\n") == 1 and p.stdout == "", p.stderr
-    assert words in p.stderr, (words, p.stderr)
+    assert main(["optimize", str(spec), "--out", str(tmp_path / "res")]) == 2
+    out, err = capsys.readouterr()
+    assert err.count("\n") == 1 and out == "", err
+    assert words in err, (words, err)
     assert not (tmp_path / "res").exists()
+
+
+def test_a_bad_spec_in_a_real_process_is_one_line_without_traceback(tmp_path):
+    spec = tmp_path / "bad.toml"
+    spec.write_text('vehicle = "quarter_car"\n' + BAD[3][0])
+    p = _cli(str(spec), cwd=tmp_path)
+    assert p.returncode == 2 and p.stdout == "" and p.stderr.count("\n") == 1, p.stderr
+    assert "unknown metric 'body_wrms'" in p.stderr
 
 
 def test_library_refuses_bad_specs_with_ridecomfort_error():

@@ -205,13 +205,24 @@ def test_evaluate_network_option_is_the_library_result():
      ["'suspension: node 2' is held only by inerters", "give it a spring or a damper"]),
 ])
 @pytest.mark.parametrize("verb", ["evaluate", "simulate"])
-def test_bad_networks_are_one_line_exit_2(verb, network, words, tmp_path):
-    p = _cli(verb, "--vehicle", "quarter_car", "--network", network, cwd=tmp_path)
-    assert p.returncode == 2, p.stderr
-    assert p.stderr.count("\n") == 1 and p.stdout == "", p.stderr
+def test_bad_networks_are_one_line_exit_2(verb, network, words, tmp_path, capsys,
+                                          monkeypatch):
+    from ridecomfort.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    assert main([verb, "--vehicle", "quarter_car", "--network", network]) == 2
+    out, err = capsys.readouterr()
+    assert err.count("\n") == 1 and out == "", err
     for w in words:
-        assert w in p.stderr, (w, p.stderr)
+        assert w in err, (w, err)
     assert not list(tmp_path.iterdir())
+
+
+def test_a_bad_network_in_a_real_process_is_one_line_without_traceback(tmp_path):
+    p = _cli("simulate", "--vehicle", "quarter_car", "--network",
+             "suspension=series(inerter(1), inerter(2))", cwd=tmp_path)
+    assert p.returncode == 2 and p.stdout == "" and p.stderr.count("\n") == 1, p.stderr
+    assert p.stderr.startswith("ridecomfort simulate: error: network of suspension")
 
 
 def test_verify_takes_a_maxwell_element_with_its_massless_node(tmp_path):
@@ -311,11 +322,13 @@ def test_a_network_key_in_a_vehicle_file_is_the_network(tmp_path):
     ('between = ["body", "wheel"]\ndirection = "vertical"\nnetwork = "series(spring(1)"\n',
      ["network"]),
 ])
-def test_a_bad_network_key_is_one_line_naming_the_file(tmp_path, lines, words):
+def test_a_bad_network_key_is_one_line_naming_the_file(tmp_path, lines, words, capsys):
+    from ridecomfort.cli import main
+
     path = _quarter_car_file(tmp_path, lines)
-    p = _cli("evaluate", "--vehicle", path)
-    assert p.returncode == 2, p.stderr
-    assert p.stderr.count("\n") == 1 and p.stdout == "", p.stderr
-    assert "car.toml" in p.stderr and "suspension" in p.stderr, p.stderr
+    assert main(["evaluate", "--vehicle", path]) == 2
+    out, err = capsys.readouterr()
+    assert err.count("\n") == 1 and out == "", err
+    assert "car.toml" in err and "suspension" in err, err
     for w in words:
-        assert w in p.stderr, (w, p.stderr)
+        assert w in err, (w, err)
