@@ -8,7 +8,7 @@ optimize_seat.toml). In one run, interleaved rounds time
 
 (a) the engine's raw rate: ``frequency.evaluate`` of a batch of random designs of the same
     variables (the update engine, one core, its base receptances cached as they are across a
-    search's generations), at the optimiser's batch sizes (30, differential evolution's
+    search's generations), at the optimiser's batch sizes (32, differential evolution's
     population; 100, NSGA-II's) and at 1000;
 (b) the optimiser's rate: designs evaluated / wall time of ``design.optimize`` (everything: the
     search's own work, the chunks, the polish's single designs), differential evolution on the
@@ -70,7 +70,7 @@ def main(argv=None) -> int:
     p.add_argument("--rounds", type=int, default=3)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     args = p.parse_args(argv)
-    raw = {n: [] for n in (30, 100, 1000)}
+    raw = {n: [] for n in (32, 100, 1000)}
     de, nsga = [], []
     for r in range(args.rounds):
         for n in raw:
@@ -85,7 +85,7 @@ def main(argv=None) -> int:
               "raw_configs_per_s": med,
               "differential_evolution": {"designs_per_s": de_rate, "designs": de[0][2],
                                          "seconds": float(np.median([d[1] for d in de])),
-                                         "ratio_to_raw_30": de_rate / med[30]},
+                                         "ratio_to_raw_32": de_rate / med[32]},
               "nsga2_100x100": {"designs_per_s": ns_rate, "designs": nsga[0][2],
                                 "seconds": float(np.median([d[1] for d in nsga])),
                                 "ratio_to_raw_100": ns_rate / med[100]}}
@@ -97,9 +97,9 @@ def main(argv=None) -> int:
     print("  raw engine rate (evaluate, update engine): "
           + ", ".join(f"batch {n}: {v:.0f} configs/s" for n, v in med.items()))
     d, s = result["differential_evolution"], result["nsga2_100x100"]
-    print(f"  differential evolution (population 30, polished): {d['designs']} designs in "
+    print(f"  differential evolution (population 32, polished): {d['designs']} designs in "
           f"{d['seconds']:.1f} s, {d['designs_per_s']:.0f} designs/s = "
-          f"{100 * d['ratio_to_raw_30']:.0f} % of the raw rate at batch 30")
+          f"{100 * d['ratio_to_raw_32']:.0f} % of the raw rate at batch 32")
     print(f"  NSGA-II 100 x 100: {s['designs']} designs in {s['seconds']:.1f} s, "
           f"{s['designs_per_s']:.0f} designs/s = {100 * s['ratio_to_raw_100']:.0f} % of the raw "
           f"rate at batch 100")

@@ -41,8 +41,10 @@ def optimize(spec: OptimizeSpec, *, workers: int = 1, scheduler=None,
     from tqdm import tqdm
 
     n = len(spec.variables)
-    per_generation = (spec.population if len(spec.objectives) > 1
-                      else math.ceil(spec.population / n) * n)
+    per_generation = spec.population
+    if len(spec.objectives) == 1:          # scipy: popsize x n, rounded up to 2^k for Sobol
+        per_generation = math.ceil(spec.population / n) * n
+        per_generation = 2 ** math.ceil(math.log2(per_generation)) if n > 1 else per_generation
     total = per_generation * (spec.generations + 1)     # an estimate: a search may stop early
     if len(spec.objectives) == 1 and spec.polish:
         total += 30 * (n + 1)                           # the polish: a few dozen gradients

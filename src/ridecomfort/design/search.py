@@ -118,8 +118,7 @@ def _single(problem: DesignProblem) -> OptimizeResult:
     if spec.constraints:
         constraints = (NonlinearConstraint(violation, -np.inf, 0.0),)
     with warnings.catch_warnings():
-        # the polish's quasi-Newton notes (delta_grad == 0 where a bound is active) and "no
-        # feasible solution" (the result says so itself) are not the user's business
+        # "no feasible solution" (the result says so itself) is not a warning for the user
         warnings.filterwarnings("ignore", category=UserWarning, module=r"scipy\.optimize")
         res = differential_evolution(
             objective, [(0.0, 1.0)] * n, popsize=max(1, math.ceil(spec.population / n)),
@@ -131,8 +130,8 @@ def _single(problem: DesignProblem) -> OptimizeResult:
     metrics = problem.metrics(x)
     best = problem.design(x, metrics, 0)
     feasible = best["violation"] <= 0.0
-    method = ("differential evolution (scipy), population "
-              f"{max(1, math.ceil(spec.population / n)) * n}"
+    # Sobol initialisation rounds the population up to a power of 2 (scipy)
+    method = (f"differential evolution (scipy), population {len(res.population)}"
               + (", polished" if spec.polish else ""))
     return OptimizeResult(best, [best], problem.evaluations, feasible, method,
                           str(res.message))
