@@ -68,3 +68,34 @@ def report_build(tmp_path_factory):
                      "--no-progress"])
     assert code == 0, stdout.getvalue()
     return out, stdout.getvalue()
+
+
+_STUCK_POOLS: list = []
+
+
+def pytest_sessionfinish(session, exitstatus):
+    """No process pool may outlive the tests: a pool left running is woken and joined here for
+    up to 10 s. One whose manager thread still waits (CPython 3.11 can leave it blocked in a
+    read of a half-written result; CI saw a finished run hang at exit once) is reported, and
+    the run then ends in :func:`pytest_unconfigure` with its own status instead of hanging in
+    the interpreter's exit, which joins every such thread."""
+    import concurrent.futures.process as cfp
+
+    for thread, wakeup in list(cfp._threads_wakeups.items()):      # noqa: SLF001
+        with contextlib.suppress(Exception):
+            wakeup.wakeup()
+        thread.join(10.0)
+        if thread.is_alive():
+            _STUCK_POOLS.append(exitstatus)
+    if _STUCK_POOLS:
+        import sys
+        print(f"\nconftest: {len(_STUCK_POOLS)} process pool(s) outlived the tests with their "
+              "manager thread blocked; ending the run without joining them", file=sys.stderr)
+
+
+def pytest_unconfigure(config):
+    if _STUCK_POOLS:
+        import sys
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(int(_STUCK_POOLS[0]))
