@@ -71,6 +71,27 @@ def report_build(tmp_path_factory):
 
 
 _STUCK_POOLS: list = []
+_POOLS = __import__("weakref").WeakSet()
+
+
+def _record_pools() -> None:
+    """Remember which test created each process pool, to name it if it outlives the tests."""
+    import concurrent.futures.process as cfp
+
+    original = cfp.ProcessPoolExecutor.__init__
+    if getattr(original, "_records", False):
+        return
+
+    def init(self, *args, **kwargs):
+        original(self, *args, **kwargs)
+        self._created_by = os.environ.get("PYTEST_CURRENT_TEST", "?")
+        _POOLS.add(self)
+
+    init._records = True
+    cfp.ProcessPoolExecutor.__init__ = init
+
+
+_record_pools()
 
 
 def pytest_sessionfinish(session, exitstatus):
@@ -81,16 +102,25 @@ def pytest_sessionfinish(session, exitstatus):
     the interpreter's exit, which joins every such thread."""
     import concurrent.futures.process as cfp
 
+    alive = [getattr(p, "_created_by", "?") for p in list(_POOLS)
+             if getattr(p, "_executor_manager_thread", None) is not None
+             and p._executor_manager_thread.is_alive()]              # noqa: SLF001
+    if alive:
+        import sys
+        print(f"\nconftest: process pools still running at the end, created by {alive}",
+              file=sys.stderr)
     for thread, wakeup in list(cfp._threads_wakeups.items()):      # noqa: SLF001
         with contextlib.suppress(Exception):
             wakeup.wakeup()
         thread.join(10.0)
         if thread.is_alive():
             _STUCK_POOLS.append(exitstatus)
-    if _STUCK_POOLS:
-        import sys
-        print(f"\nconftest: {len(_STUCK_POOLS)} process pool(s) outlived the tests with their "
-              "manager thread blocked; ending the run without joining them", file=sys.stderr)
+            creators = [getattr(p, "_created_by", "?") for p in list(_POOLS)
+                        if getattr(p, "_executor_manager_thread", None) is thread]
+            import sys
+            print(f"\nconftest: a process pool created by {creators or ['?']} outlived the "
+                  "tests with its manager thread blocked; ending the run without joining it",
+                  file=sys.stderr)
 
 
 def pytest_unconfigure(config):
