@@ -12,25 +12,9 @@ The state space is :func:`ridecomfort.state_space.smooth_input_system`'s: x = (q
 ordinary model (thesis eq. 50-55); a network element's internal nodes add second-order,
 velocity-only or first-order states (:mod:`ridecomfort.state_space`), and a tyre with damping
 (road-rate forcing Cf u') is carried exactly by the state x~ = x - B_1 u, which obeys
-x~' = A x~ + B u with B = B_0 + A B_1. It is discretised exactly for an input that is linear
-between samples (first-order hold, as ``scipy.signal.lsim`` does): one matrix exponential of the
-augmented matrix
-
-    expm([[A h, B h, 0], [0, 0, I], [0, 0, 0]])
-
-gives Phi = e^{A h} and the two input matrices, and the recurrence
-
-    x_{k+1} = Phi x_k + G0 u_k + G1 u_{k+1}
-
-is then evaluated in blocks (all blocks' zero-state responses at once, then the block-start states
-in sequence), so a 200 000-step run costs a few hundred small matrix products instead of 200 000
-Python iterations. The matrix exponential is exact for the rigid-body fore-aft mode of the 14-DOF
-model (a double zero eigenvalue, a Jordan block no modal decomposition could represent).
-
-The run starts from static equilibrium on the first road heights, K q0 = Kf u(0), q0' = 0, so
-there is no start-up transient from the vehicle settling. K is singular (x_tr is a free
-rigid-body coordinate); ``LinearModel.validate`` guarantees the road does not force that free
-mode, so the least-squares (minimum-norm) solution is an exact equilibrium, which is checked.
+x~' = A x~ + B u with B = B_0 + A B_1. It is discretised exactly for an input linear between
+samples and propagated in blocks, from static equilibrium on the first road heights
+(:mod:`ridecomfort.discretisation`).
 
 Outputs are exact readouts of the state, the road heights and the road's slope on each step
 (:mod:`ridecomfort.time_readout`): accelerations of position outputs from the state equation
@@ -38,8 +22,8 @@ Outputs are exact readouts of the state, the road heights and the road's slope o
 network element's force summed over the links at its terminal. An inerter on a road input is
 refused (its force follows the road's acceleration, impulses for a sampled road).
 
-What a metric means (band, weighting, terms, reduction, vector sums) is
-:mod:`ridecomfort.metrics`'s, as for the frequency engine.
+The metrics of a run (what a metric means is :mod:`ridecomfort.metrics`'s, as for the
+frequency engine) are :mod:`ridecomfort.time_metrics`'s.
 
 The run is produced block by block (:func:`simulate_blocks`, the state x_k and the last road
 heights carried over), so it can also be reduced on the fly: :func:`simulate_road` takes a road
@@ -54,10 +38,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import iso8608, metrics as metric_defs, state_space, time_readout
+from . import iso8608, state_space, time_readout
+from .discretisation import (discretize_foh, equilibrium, initial_state, propagate,  # noqa: F401
+                             static_equilibrium)
 from .errors import RideComfortError, positive_number
 from .iso8608 import RoadProfile
 from .model import LinearModel
+from .time_metrics import (StreamingEvaluation, TimeEvaluation, evaluate_simulation,  # noqa: F401
+                           frequency_reference)
 
 __all__ = [
     "DEFAULT_FS", "STEP_COST_S", "Simulation", "run_plan", "axle_inputs", "discretize_foh",
@@ -226,156 +214,6 @@ class _ProfileWindow:
         keep = min(max(0, int(np.searchsorted(x, lo, side="right")) - 1), x.size - 2)
         self.x, self.z = x[keep:], z[keep:]
         return RoadProfile(self.x, self.z).at(s)
-
-
-def discretize_foh(A: np.ndarray, B: np.ndarray, h: float):
-    """Exact discretisation of x' = A x + B u for u linear between samples (first-order hold).
-
-    Parameters
-    ----------
-    A : ndarray, shape (n, n)
-        State matrix [1/s].
-    B : ndarray, shape (n, m)
-        Input matrix [state unit / (input unit s)].
-    h : float
-        Sample interval [s].
-
-    Returns
-    -------
-    Phi, G0, G1 : ndarray
-        x_{k+1} = Phi x_k + G0 u_k + G1 u_{k+1}; Phi = e^{A h}, G0 + G1 = int_0^h e^{A s} ds B.
-    """
-    n, m = B.shape
-    # One expm of the augmented generator in step-normalised time s = t / h of (x, v, w):
-    # x' = A h x + B h v, v' = w, w' = 0, so v(s) = u_k + s (u_{k+1} - u_k) with w = u_{k+1} - u_k.
-    M = np.zeros((n + 2 * m, n + 2 * m))
-    M[:n, :n] = A * h
-    M[:n, n:n + m] = B * h
-    M[n:n + m, n + m:] = np.eye(m)
-    from scipy.linalg import expm      # on first use: scipy.linalg costs ~0.1 s to import
-
-    E = expm(M)
-    Phi = E[:n, :n]
-    Gamma1 = E[:n, n:n + m]            # response to a constant input u_k over the step (ZOH)
-    Gamma2 = E[:n, n + m:]             # response to the ramp 0 ... (u_{k+1} - u_k)
-    return Phi, Gamma1 - Gamma2, Gamma2
-
-
-def propagate(Phi: np.ndarray, forcing: np.ndarray, x0: np.ndarray) -> np.ndarray:
-    """States of x_{k+1} = Phi x_k + g_k for k = 0 ... K-1, from x0; shape (K + 1, n).
-
-    Evaluated in about sqrt(K) blocks of L steps: the zero-state response inside every block is
-    advanced for all blocks at once (L matrix products of shape (blocks, n) x (n, n)), the
-    block-start states follow from s_{b+1} = Phi^L s_b + z_b (one small product per block), and
-    Phi^i s_b is added back with one matrix product. Same arithmetic as the plain loop, reordered.
-
-    Parameters
-    ----------
-    Phi : ndarray
-        State transition matrix [-, mixed units of the state], (n, n).
-    forcing : ndarray
-        Forcing terms g_k [state units], (K, n).
-    x0 : ndarray
-        Initial state [state units: m, rad, m/s, rad/s], (n,).
-    """
-    forcing = np.asarray(forcing, dtype=float)
-    K, n = forcing.shape
-    out = np.empty((K + 1, n))
-    out[0] = x0
-    if K == 0:
-        return out
-    L = max(1, int(np.ceil(np.sqrt(K))))
-    nb = -(-K // L)
-    g = np.zeros((nb * L, n))
-    g[:K] = forcing
-    g = g.reshape(nb, L, n)
-    PhiT = Phi.T
-    zero_state = np.empty((nb, L, n))
-    z = np.zeros((nb, n))
-    for i in range(L):
-        z = z @ PhiT + g[:, i]
-        zero_state[:, i] = z
-    powers = np.empty((L, n, n))                         # Phi^(i+1), i = 0 ... L-1
-    P = Phi.copy()
-    for i in range(L):
-        powers[i] = P
-        P = P @ Phi
-    start = np.empty((nb, n))
-    s = np.asarray(x0, dtype=float)
-    PhiL = powers[-1]
-    for b in range(nb):
-        start[b] = s
-        s = PhiL @ s + zero_state[b, -1]
-    # free response of each block's start state: (nb, n) @ (n, L*n) -> (nb, L, n)
-    free = (start @ powers.reshape(L * n, n).T).reshape(nb, L, n)
-    out[1:] = (zero_state + free).reshape(nb * L, n)[:K]
-    return out
-
-
-def static_equilibrium(model: LinearModel, u0) -> np.ndarray:
-    """Positions q0 [m, rad] with K q0 = Kf u0: the vehicle at rest on road heights u0 [m].
-
-    K is singular when the model has free rigid-body motions (x_tr here); the minimum-norm
-    least-squares solution is used, which fixes the free coordinates' mean at zero. Because
-    ``LinearModel.validate`` guarantees the road does not force a free mode, this solution has
-    zero residual; a :class:`RideComfortError` says so if it does not.
-
-    Parameters
-    ----------
-    model : LinearModel
-        The vehicle.
-    u0 : array_like
-        Road height under each road input [m].
-    """
-    mats = model.validate()
-    return equilibrium(mats.K, mats.Kf, u0, model.name)
-
-
-def initial_state(sis, mats, u0, name: str = "model") -> np.ndarray:
-    """The state x~ of the time engine at rest on road heights ``u0`` [m] (u' = 0 before t = 0):
-    positions from :func:`equilibrium`, velocities zero, x~ = x - P u0.
-
-    Parameters
-    ----------
-    sis : SmoothInputSystem
-        The time engine's system (:func:`ridecomfort.state_space.smooth_input_system`).
-    mats : Matrices
-        The model's matrices [kg, N s/m, N/m; N/m per m of road].
-    u0 : array_like
-        Road height under each road input [m].
-    name : str
-        The model's name, for messages.
-    """
-    u0 = np.asarray(u0, dtype=float)
-    fos = sis.system
-    n = fos.Q.shape[-2]
-    q0 = equilibrium(np.reshape(mats.K, (n, n)), np.reshape(mats.Kf, (n, -1)), u0, name)
-    x = np.linalg.lstsq(fos.Q[0], q0 - fos.Qu[0] @ u0, rcond=None)[0]
-    return x - sis.P @ u0
-
-
-def equilibrium(K: np.ndarray, Kf: np.ndarray, u0, name: str = "model") -> np.ndarray:
-    """Minimum-norm q0 [m, rad] with K q0 = Kf u0, checked to have zero residual.
-
-    Parameters
-    ----------
-    K : ndarray
-        Stiffness matrix [N/m and rotational equivalents], (n, n).
-    Kf : ndarray
-        Road-displacement forcing [N/m], (n, m).
-    u0 : array_like
-        Road height under each road input [m].
-    name : str
-        Names the model in the error message.
-    """
-    rhs = Kf @ np.asarray(u0, dtype=float)
-    q0, *_ = np.linalg.lstsq(K, rhs, rcond=None)
-    residual = np.linalg.norm(K @ q0 - rhs)
-    scale = np.linalg.norm(K, 2) * np.linalg.norm(q0) + np.linalg.norm(rhs) + 1e-300
-    if residual > 1e-9 * scale:
-        raise RideComfortError(f"{name}: no static equilibrium on the road "
-                               f"(relative residual {residual / scale:.2g})")
-    return q0
 
 
 @dataclass(frozen=True)
@@ -550,281 +388,6 @@ def _check_fs(fs) -> float:
 
 
 @dataclass(frozen=True)
-class TimeEvaluation:
-    """The model's comfort metrics computed from a simulation (the time-domain ``evaluate``).
-
-    ``metrics`` maps a name to its value [SI unit in ``units``]: for each acceleration metric of
-    the model (e.g. ``seat_vertical_wrms``) the weighted RMS and, with the same stem,
-    ``_vdv`` [m/s^1.75], ``_mtvv`` [m/s^2], ``_crest_factor``, ``_mtvv_ratio`` and
-    ``_vdv_ratio`` [-]; each deflection metric's RMS [m]; the model's vector sums [m/s^2].
-    ``weighted`` holds the weighted acceleration time histories [m/s^2] by output name (for a
-    streamed run, :func:`simulate_road`, those of the recorded window only).
-
-    Attributes
-    ----------
-    metrics : dict of str to float
-        Metric name to its value [SI unit in ``units``].
-    units : dict of str to str
-        Metric name to its unit.
-    descriptions : dict of str to str
-        Metric name to one line describing it.
-    weighted : dict of str to ndarray
-        Output name to its weighted acceleration time history [m/s^2].
-    weightings : dict of str to str
-        Output name to the ISO 2631-1 weighting applied.
-    """
-
-    metrics: dict
-    units: dict
-    descriptions: dict
-    weighted: dict
-    weightings: dict
-
-
-def _acceleration_entries(model: LinearModel, m, wr, vd, mt, cf, duration) -> dict:
-    """{name: (value, unit, description)} of one weighted acceleration metric ``m``: a_w [m/s^2,
-    or rad/s^2 for an angle] (ISO 2631-1 clause 6.1), VDV (6.3.2), MTVV (6.3.1), crest factor (6.2.1) and the clause
-    6.3.3 ratios, T = ``duration`` = N / fs [s]."""
-    from . import iso2631
-
-    stem = _stem(m)
-    label = (stem.replace("_", " ").replace("fore aft", "fore-aft").capitalize() if m.terms
-             else model.output(m.output).description.removesuffix(" position"))
-    w = m.weighting or "unweighted"
-    return {m.name: (wr, m.unit, f"{label} weighted RMS acceleration ({w}, digital filter, "
-                                 "time domain)"),
-            f"{stem}_vdv": (vd, f"{m.unit.removesuffix('/s^2')}/s^1.75", f"{label} VDV ({w})"),
-            f"{stem}_mtvv": (mt, m.unit, f"{label} MTVV (1 s running RMS, {w})"),
-            f"{stem}_crest_factor": (cf, "-", f"{label} crest factor ({w})"),
-            f"{stem}_mtvv_ratio": (iso2631.mtvv_ratio(mt, wr), "-",
-                                   f"{label} MTVV / a_w (report MTVV above 1.5)"),
-            f"{stem}_vdv_ratio": (iso2631.vdv_ratio(vd, wr, duration), "-",
-                                  f"{label} VDV / (a_w T^1/4) (report VDV above 1.75)")}
-
-
-def _assemble(model: LinearModel, entries: dict, weighted: dict, used: dict) -> TimeEvaluation:
-    """A :class:`TimeEvaluation` from {name: (value, unit, description)}, with the model's
-    vector sums of the metrics present."""
-    metrics, units, desc = {}, {}, {}
-    for k, (v, u, d) in entries.items():
-        metrics[k], units[k], desc[k] = float(v), u, d
-    sums = metric_defs.vector_sums(model, metrics)
-    for vs in model.vector_sums:
-        if vs.name in sums:
-            metrics[vs.name] = float(sums[vs.name])
-            units[vs.name], desc[vs.name] = vs.unit, vs.description
-    return TimeEvaluation(metrics, units, desc, weighted, used)
-
-
-def _stem(m) -> str:
-    return m.name[:-5] if m.name.endswith("_wrms") else m.name
-
-
-def _key(m) -> str:
-    """Where a metric's weighted signal is kept: its output, or its own stem if it combines
-    outputs (a seat-pad sensor reading shares the seat's output with the inertial value)."""
-    return _stem(m) if m.terms else m.output
-
-
-def _check_metrics(model: LinearModel) -> None:
-    """Refuse metrics this engine cannot compute: other derivatives than 0 and 2, also in the
-    terms of a signal that combines outputs (``MetricSpec.terms``), and a weighting on a
-    derivative-0 signal (ISO 2631-1 weights accelerations; the digital filters are theirs)."""
-    for m in model.metrics:
-        if m.derivative not in (0, 2):
-            raise RideComfortError(f"metric {m.name}: derivative {m.derivative} not supported")
-        if m.derivative == 0 and m.weighting:
-            raise RideComfortError(f"metric {m.name}: a weighting ({m.weighting}) on an "
-                                   "undifferentiated output is not supported in the time "
-                                   "domain; weight its acceleration (derivative 2)")
-        for output, d, _ in m.terms:
-            if d not in (0, 2) or m.derivative != 2:
-                raise RideComfortError(f"metric {m.name}: a term on {output!r} of derivative "
-                                       f"{d} is not supported (accelerations plus positions "
-                                       "or accelerations only)")
-
-
-def _metric_signal(m, accelerations: dict, outputs: dict) -> np.ndarray:
-    """The (unweighted) signal of a metric (:func:`ridecomfort.metrics.signal`): its output or
-    its acceleration plus its terms, e.g. a seat-pad sensor's x_s'' - g theta_c [m/s^2]."""
-    def part(name, d):
-        source = accelerations if d == 2 else outputs
-        if name not in source:
-            what = "acceleration" if d == 2 else "output"
-            raise RideComfortError(f"simulation has no {what} of {name!r}")
-        return source[name]
-
-    return metric_defs.signal(m, part)
-
-
-def evaluate_simulation(model: LinearModel, sim: Simulation, band=None) -> TimeEvaluation:
-    """ISO 2631-1 metrics of a simulation, metric by metric as :func:`frequency.evaluate` does.
-
-    Accelerations are weighted with a verified digital filter (:mod:`iso2631`), which includes the
-    weighting's band limiting (0.4 and 100 Hz for Wk, Wd) but no further band edge: that is the
-    ISO 2631-1 time-domain procedure. The frequency-domain engine integrates over 0.5-80 Hz
-    instead; pass ``band=(0.5, 80.0)`` [Hz] to band-pass the weighted signals ideally (FFT)
-    before taking their RMS and so compare like with like. Deflections are plain RMS values of
-    the simulated output: the synthesized road already carries only the 0.01-10 cycles/m band,
-    i.e. 0.01 V - 10 V Hz, the frequency engine's deflection band. A metric with explicit band
-    limits (lo, hi) [Hz] (:class:`~ridecomfort.metrics.MetricSpec`) is the RMS of its (weighted)
-    signal ideally band-passed to them (``band`` does not apply to it; its VDV, MTVV and crest
-    factor are those of the weighted signal, ISO 2631-1 clause 6.3). The whole record is in
-    memory; :class:`StreamingEvaluation` computes the same numbers block by block.
-
-    Parameters
-    ----------
-    model : LinearModel
-        The vehicle simulated.
-    sim : Simulation
-        Its simulation.
-    band : (float, float), optional
-        Band [Hz] to band-pass the weighted accelerations to (ideal, FFT); None: the weighting's own
-        band limiting only.
-    """
-    from . import iso2631
-
-    _check_metrics(model)
-    entries, weighted, used = {}, {}, {}
-    fs = sim.fs
-    for m in model.metrics:
-        x = _metric_signal(m, sim.accelerations, sim.outputs)
-        own = _explicit_band(m)
-        if m.derivative == 2:
-            filt = metric_defs.weighting_filter(m, fs)
-            a_w = filt.apply(x) if filt is not None else x
-            if band is not None and own is None:
-                a_w = _ideal_band_pass(a_w, fs, band)
-            weighted[_key(m)] = a_w
-            used[_key(m)] = m.weighting
-            wr = iso2631.rms(a_w if own is None else _ideal_band_pass(a_w, fs, own))
-            entries.update(_acceleration_entries(
-                model, m, wr, iso2631.vdv(a_w, fs), iso2631.mtvv(a_w, fs),
-                iso2631.crest_factor(a_w), sim.duration))
-        else:                                       # derivative 0 (_check_metrics)
-            y = x if own is None else _ideal_band_pass(x, fs, own)
-            entries[m.name] = (float(metric_defs.from_mean_square(m, np.mean(y**2))), m.unit,
-                               m.description)
-    return _assemble(model, entries, weighted, used)
-
-
-def _explicit_band(m):
-    """(lo, hi) [Hz] of a metric with explicit band limits, None for "comfort" and "road" (the
-    time engine's: the weighting's own band limiting, and the synthesized road's band)."""
-    return None if isinstance(m.band, str) else m.band
-
-
-class StreamingEvaluation:
-    """The metrics of :func:`evaluate_simulation`, taken block by block (:class:`SimulationBlock`).
-
-    Each weighted acceleration passes a :class:`~ridecomfort.iso2631_stream.StreamingWeighting`
-    into :class:`~ridecomfort.iso2631_stream.SignalStatistics` (RMS, VDV, peak, 1 s running RMS);
-    each deflection into its own RMS sums. With ``band`` = (lo, hi) [Hz] the weighted RMS inside
-    the band is also computed (ideal band-pass per segment,
-    :class:`~ridecomfort.iso2631_stream.BandMeanSquare`) for comparison with the frequency
-    engine. Memory does not grow with the run.
-
-    A metric with explicit band limits is always band-limited so, to its own band.
-
-    Parameters
-    ----------
-    model : LinearModel
-        The vehicle simulated.
-    fs : float
-        Sample rate [Hz].
-    band : (float, float), optional
-        Band [Hz] to band-pass the weighted accelerations to (ideal, FFT); None: the weighting's own
-        band limiting only.
-    segment : int
-        Segment of the band-limited values [samples]: a run up to it is band-passed as one record,
-        as ``evaluate_simulation(..., band=...)`` does; longer runs have resolution fs / segment.
-    """
-
-    def __init__(self, model: LinearModel, fs: float, band=None, segment: int = 131072):
-        from . import iso2631_stream as st
-
-        _check_metrics(model)
-        self.model, self.fs = model, float(fs)
-        self.filters, self.stats, self.bands = {}, {}, {}
-        for m in model.metrics:
-            own = _explicit_band(m)
-            if m.derivative == 2:
-                w = metric_defs.weighting_filter(m, fs)
-                self.filters[m.name] = None if w is None else st.StreamingWeighting(w)
-                self.stats[m.name] = st.SignalStatistics(fs)
-                if band is not None or own is not None:
-                    self.bands[m.name] = st.BandMeanSquare(fs, band if own is None else own,
-                                                           segment)
-            else:
-                self.stats[m.name] = st.SignalStatistics(fs, tau=None)
-                if own is not None:
-                    self.bands[m.name] = st.BandMeanSquare(fs, own, segment)
-
-    def add(self, block: SimulationBlock) -> dict:
-        """Take the next block; returns the weighted accelerations it completed {output: a_w}
-        [m/s^2] (an oversampled weighting gives its last few samples at :meth:`finish`).
-
-        Parameters
-        ----------
-        block : SimulationBlock
-            The next block of the run.
-        """
-        out = {}
-        for m in self.model.metrics:
-            x = _metric_signal(m, block.accelerations, block.outputs)
-            if m.derivative == 2:
-                f = self.filters[m.name]
-                out[_key(m)] = self._take(m, x if f is None else f.process(x))
-            else:
-                self._take(m, x)
-        return out
-
-    def _take(self, m, a_w):
-        self.stats[m.name].add(a_w)
-        if m.name in self.bands:
-            self.bands[m.name].add(a_w)
-        return a_w
-
-    def finish(self) -> dict:
-        """The weighted samples still held by the filters {output: a_w} [m/s^2]."""
-        return {_key(m): self._take(m, f.finish()) for m in self.model.metrics
-                if (f := self.filters.get(m.name)) is not None}
-
-    def evaluation(self, weighted=None) -> TimeEvaluation:
-        """The metrics (call after :meth:`finish`); ``weighted`` goes into the result.
-
-        Parameters
-        ----------
-        weighted : dict of str to ndarray, optional
-            Weighted accelerations [m/s^2] to put into the result.
-        """
-        entries, used = {}, {}
-        for m in self.model.metrics:
-            s = self.stats[m.name]
-            rms = s.rms if _explicit_band(m) is None else \
-                float(metric_defs.from_mean_square(m, self.bands[m.name].mean_square))
-            if m.derivative == 2:
-                used[_key(m)] = m.weighting
-                entries.update(_acceleration_entries(self.model, m, rms, s.vdv, s.mtvv,
-                                                     s.crest_factor, s.duration))
-            else:
-                entries[m.name] = (rms, m.unit, m.description)
-        return _assemble(self.model, entries, weighted or {}, used)
-
-    def banded(self) -> TimeEvaluation:
-        """Weighted RMS values inside the band, deflection RMS values and vector sums."""
-        entries = {}
-        for m in self.model.metrics:
-            if m.name in self.bands:
-                entries[m.name] = (float(metric_defs.from_mean_square(
-                                       m, self.bands[m.name].mean_square)), m.unit,
-                                   f"{m.description} (band-limited)")
-            elif m.derivative == 0:
-                entries[m.name] = (self.stats[m.name].rms, m.unit, m.description)
-        return _assemble(self.model, entries, {}, {})
-
-
-@dataclass(frozen=True)
 class RoadRun:
     """Result of :func:`simulate_road`.
 
@@ -932,14 +495,6 @@ def _head(sim: Simulation, size: int) -> Simulation:
                       sim.speed, sim.input_names, sim.distance[:size])
 
 
-def _ideal_band_pass(x: np.ndarray, fs: float, band) -> np.ndarray:
-    """x with every FFT bin outside band = (lo, hi) [Hz] set to zero (for comparisons only)."""
-    X = np.fft.rfft(x)
-    f = np.fft.rfftfreq(x.size, 1.0 / fs)
-    X[(f < band[0]) | (f > band[1])] = 0.0
-    return np.fft.irfft(X, x.size)
-
-
 def estimated_run_time(n_samples: int) -> float:
     """Estimated wall time [s] of a streamed run of ``n_samples`` samples of the 14-DOF vehicle
     (:data:`STEP_COST_S` per sample; a smaller model runs faster).
@@ -950,28 +505,3 @@ def estimated_run_time(n_samples: int) -> float:
         Samples of the run.
     """
     return float(n_samples) * STEP_COST_S
-
-
-def frequency_reference(model: LinearModel, speed: float, road):
-    """The frequency-domain :func:`ridecomfort.frequency.evaluate` of ``model`` at ``speed``
-    [m/s] on ``road``, run before a time-domain run: a vehicle that ``evaluate`` refuses (not a
-    passive system, or without a stationary response, e.g. undamped) is refused by the same check
-    and message, and the result is the reference for the time-domain metrics.
-
-    Parameters
-    ----------
-    model : LinearModel
-        The vehicle.
-    speed : float
-        Vehicle speed V [m/s].
-    road : Road
-        ISO 8608 road.
-    """
-    from .frequency import evaluate
-
-    try:
-        return evaluate(model, speed, road)
-    except RideComfortError as exc:
-        raise type(exc)(f"{exc} (as 'ridecomfort evaluate' finds: no stationary response to "
-                        "simulate)") from None
-

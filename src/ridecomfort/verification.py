@@ -79,7 +79,7 @@ def linear_response(model, t, u, K=None) -> np.ndarray:
     ndarray, shape (nt, n_outputs) [SI: the outputs' units]
     """
     from . import state_space, time_readout
-    from .timedomain import discretize_foh, initial_state, propagate
+    from .discretisation import discretize_foh, initial_state, propagate
 
     mats = model.matrices()
     if K is not None:
@@ -170,7 +170,7 @@ def record_metrics(model, outputs: dict, fs: float) -> dict[str, float]:
         Sample rate [Hz].
     """
     from . import metrics as metric_defs
-    from .timedomain import _ideal_band_pass
+    from .time_metrics import ideal_band_pass
 
     values = {}
     for m in model.metrics:
@@ -179,7 +179,7 @@ def record_metrics(model, outputs: dict, fs: float) -> dict[str, float]:
         if weighting is not None:
             x = weighting.apply(x)
         if not isinstance(m.band, str):
-            x = _ideal_band_pass(x, fs, m.band)
+            x = ideal_band_pass(x, fs, m.band)
         values[m.name] = float(metric_defs.from_mean_square(m, np.mean(x**2)))
     values.update({k: float(v) for k, v in metric_defs.vector_sums(model, values).items()})
     return values

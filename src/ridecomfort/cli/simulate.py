@@ -17,8 +17,8 @@ from ..iso8608_stream import StreamedProfile
 from ..metrics import COMFORT_BAND
 from ..outputs import figure_png
 from ..vehicles.builder import metric_unit
-from ..timedomain import (estimated_run_time, frequency_reference, recorded_samples, run_plan,
-                          simulate_road)
+from ..time_metrics import frequency_reference
+from ..timedomain import estimated_run_time, recorded_samples, run_plan, simulate_road
 from .common import (add_road_options, add_run_options, add_vehicle_options, prepare_out_dir,
                      print_json, road_from_args, speed_from_args, to_jsonable, vehicle_and_model,
                      vehicle_title, write_files_atomic)
