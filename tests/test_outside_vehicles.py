@@ -16,7 +16,7 @@ from ridecomfort import frequency, iso8608, timedomain, verification
 from ridecomfort.errors import RideComfortError
 from ridecomfort.vehicles import catalog
 from ridecomfort.vehicles.builder import Vehicle
-from ridecomfort.vehicles.description import parse_description
+from ridecomfort.vehicles.reader import parse_description
 
 DATA = Path(__file__).parent / "data" / "vehicles"
 FILES = ("shaker_seat", "city_bus", "offset_car", "tractor_trailer_reversed")

@@ -193,7 +193,7 @@ def _compiled(kin):
 @lru_cache(maxsize=16)
 def _compiled_cached(text: str, source: str):
     from .kinematics import exact_kinematics
-    from .vehicles.description import parse_description
+    from .vehicles.reader import parse_description
     return _compiled(exact_kinematics(parse_description(text, source)))
 
 

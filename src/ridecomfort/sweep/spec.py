@@ -27,7 +27,7 @@ from ..iso8608 import Road
 from ..parameters import suggest, validate_value
 from ..suspension import cab_suspension, seat_suspension
 from ..vehicles import DEFAULT_VEHICLE, Vehicle, VehicleFileError, load
-from ..vehicles.description import parse_description
+from ..vehicles.reader import parse_description
 from ..vehicles.tractor_semitrailer import SPECS, default_parameters, tractor_semitrailer
 
 __all__ = ["DESIGNS", "DERIVED", "DEFAULT_CHUNK", "MAX_CHUNK", "MAX_DIMENSION_VALUES",

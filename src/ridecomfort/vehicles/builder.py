@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import ast
 
-import math
 from dataclasses import dataclass
 from functools import partial
 from typing import Mapping

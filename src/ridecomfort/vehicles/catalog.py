@@ -8,7 +8,8 @@ from pathlib import Path
 
 from ..parameters import suggest
 from .builder import Vehicle
-from .description import VehicleFileError, parse_description, read_description
+from .description import VehicleFileError
+from .reader import parse_description, read_description
 
 __all__ = ["builtin_names", "builtin_text", "load", "DEFAULT_VEHICLE"]
 
