@@ -252,7 +252,7 @@ def test_bad_bands_in_a_sweep_spec(road, message):
 
 def test_fig_2_2_is_drawn_from_the_road_model():
     from ridecomfort.thesis import plots
-    from ridecomfort.thesis.report import build as report
+    from ridecomfort.thesis.report import data as report
     road = Road.iso("B")
     n, panels, one_band, sources = report.road_band_data(road)
     assert [len(ws) for _, _, _, ws in panels] == [1, 2, 3] and len(sources) == 3

@@ -8,6 +8,7 @@ import pandas as pd
 import pytest
 
 from ridecomfort.thesis.report import build as report, data as report_data, render as report_render
+from ridecomfort.thesis.report import figures as report_figures
 from ridecomfort.cli import main
 from ridecomfort.frequency import evaluate
 from ridecomfort.thesis.cases import METRICS, compare_with_thesis, run_case
@@ -25,18 +26,18 @@ CASE1_FIGURES = {"2.2", "2.7", "2.8", "2.9", "2.13", "2.15, 2.16", "2.18", "3.1"
 def test_bode_terms_add_up_to_eq8():
     w = np.geomspace(0.1, 1e4, 500)
     for mu in (0.0, 0.5):
-        num, den, total = report.bode_terms(w, 0.001, mu)
+        num, den, total = report_data.bode_terms(w, 0.001, mu)
         assert np.allclose(total, 20 * np.log10(np.abs(transmissibility(w, 0.001, mu))))
         # the denominator alone at the resonance Omega = 1/sqrt(1 + mu): |D| = 2 zeta Omega
         w_r = (1 + mu) ** -0.5
-        assert report.bode_terms(np.array([w_r]), 0.001, mu)[1][0] == pytest.approx(
+        assert report_data.bode_terms(np.array([w_r]), 0.001, mu)[1][0] == pytest.approx(
             -20 * np.log10(2 * 0.001 * w_r), abs=1e-9)
-    num, _, _ = report.bode_terms(np.array([5000.0]), 0.001, 0.0)
+    num, _, _ = report_data.bode_terms(np.array([5000.0]), 0.001, 0.0)
     assert num[0] == pytest.approx(20 * np.log10(np.hypot(1, 10)), abs=1e-9)  # corner at 500
 
 
 def test_isolator_curves_reach_the_resonance_peak():
-    omega, curves = report.isolator_data(zeta=0.001, mus=(0.0, 0.5))
+    omega, curves = report_data.isolator_data(zeta=0.001, mus=(0.0, 0.5))
     peak0, peak5 = (float(np.max(v)) for v in curves.values())
     assert peak0 == pytest.approx(20 * np.log10(1 / (2 * 0.001)), abs=0.05)   # |Q(1)| = 1/(2 zeta)
     # with mu = 0.5 the peak sits at 1/sqrt(1.5) with |Q| = (1 - mu/(1+mu)) / (2 zeta Omega_r)
@@ -47,24 +48,24 @@ def test_isolator_curves_reach_the_resonance_peak():
 
 def test_equivalent_inertance_limits_and_corner():
     b1, b2, c = 10.0, 40.0, 500.0
-    assert report.equivalent_inertance(1e-6, b1, b2, c) == pytest.approx(b1 + b2)
-    assert report.equivalent_inertance(1e6, b1, b2, c) == pytest.approx(b1, abs=1e-6)
+    assert report_data.equivalent_inertance(1e-6, b1, b2, c) == pytest.approx(b1 + b2)
+    assert report_data.equivalent_inertance(1e6, b1, b2, c) == pytest.approx(b1, abs=1e-6)
     f_corner = c / b2 / (2 * np.pi)
-    assert report.equivalent_inertance(f_corner, b1, b2, c) == pytest.approx(b1 + b2 / 2)
+    assert report_data.equivalent_inertance(f_corner, b1, b2, c) == pytest.approx(b1 + b2 / 2)
     # a larger damper keeps the inertance longer (thesis text on Fig. 2.18)
-    assert report.equivalent_inertance(2.0, b1, b2, 2000.0) > report.equivalent_inertance(2.0, b1, b2, 200.0)
+    assert report_data.equivalent_inertance(2.0, b1, b2, 2000.0) > report_data.equivalent_inertance(2.0, b1, b2, 200.0)
 
 
 def test_weighting_and_road_data_are_the_standards_values():
-    f, gains, bands, band_gains = report.weighting_data()
+    f, gains, bands, band_gains = report_data.weighting_data()
     # against the independently computed table (tests/data), not the code's own formula
     table = pd.read_csv(Path(__file__).parent / "data" / "iso2631_weighting_factors.csv",
                         comment="#")
     assert np.allclose(band_gains["Wk"], 20 * np.log10(table.Wk_x1000 / 1000), atol=0.03)
-    n, means, uppers = report.road_class_data()
+    n, means, uppers = report_data.road_class_data()
     assert list(means) == list("ABCDEFGH") and "H" not in uppers
     assert means["A"][np.argmin(abs(n - 0.1))] == pytest.approx(16e-6, rel=0.05)
-    curves = report.road_speed_data(report.Road.iso("A"))
+    curves = report_data.road_speed_data(report.Road.iso("A"))
     assert [c[0] for c in curves] == [50.0, 70.0, 90.0]
     assert curves[2][1][0] == pytest.approx(0.01 * 25.0)     # band starts at 0.01 V
 
@@ -75,7 +76,7 @@ def case1():
 
 
 def test_pair_rows_are_the_lowest_and_highest_pairs(case1):
-    rows = report.pair_rows(case1)
+    rows = report_data.pair_rows(case1)
     assert set(rows) == {(p, i) for p in ("lowest", "highest") for i in (False, True)}
     lo, hi = rows[("lowest", True)], rows[("highest", False)]
     assert (lo.w_n, lo.zeta, lo.b) == (0.8, 0.2, 300.0)
@@ -83,8 +84,8 @@ def test_pair_rows_are_the_lowest_and_highest_pairs(case1):
 
 
 def test_configuration_model_is_the_study_configuration(case1):
-    row = report.pair_rows(case1)[("highest", True)]
-    ev = evaluate(report.configuration_model(case1, row.w_n, row.zeta, row.b), case1.speed, case1.road)
+    row = report_data.pair_rows(case1)[("highest", True)]
+    ev = evaluate(report_data.configuration_model(case1, row.w_n, row.zeta, row.b), case1.speed, case1.road)
     for m in METRICS:
         assert ev.metrics[m] == pytest.approx(row[m], rel=1e-6)
 
@@ -106,12 +107,12 @@ def test_j_columns_per_direction_of_case4(case4, case1):
     result = case4
     g = result.grid
     for axis in ("x", "z"):
-        j1, j2, best = report.j_columns(result, axis)
+        j1, j2, best = report_data.j_columns(result, axis)
         assert (j1, j2) == (f"J1_{axis}", f"J2_{axis}")
         # the best point lies on the direction's own map and is its minimum J
         assert np.hypot(best[j1], best[j2]) == pytest.approx(g[f"J_{axis}"].min())
-    assert report.j_columns(result, "x")[2].name != report.j_columns(result, "z")[2].name
-    assert report.j_columns(case1)[:2] == ("J1", "J2")
+    assert report_data.j_columns(result, "x")[2].name != report_data.j_columns(result, "z")[2].name
+    assert report_data.j_columns(case1)[:2] == ("J1", "J2")
 
 
 def test_axle_positions_both_ways():
@@ -129,7 +130,7 @@ def test_parameter_hash_identifies_the_values():
 
 
 def test_parameter_table_flags_k_trr():
-    t = report.parameter_table()
+    t = report_data.parameter_table()
     assert t.loc[t.symbol == "k_trr", "value"].item() == 300000.0
     assert t.thesis_printed.astype(bool).sum() == 1
 
@@ -268,7 +269,7 @@ def test_verification_section_and_its_figures_are_present(built):
 def test_a_failing_verification_fails_the_build(monkeypatch, tmp_path):
     def broken(fs):
         raise ValueError("deliberately broken twin")
-    monkeypatch.setattr(report, "verification_data", broken)
+    monkeypatch.setattr(report_figures, "verification_data", broken)   # where it is called
     with pytest.raises(ValueError, match="deliberately broken"):
         report._verification_figures(report._Figures(tmp_path), report.ReportOptions())
 
@@ -300,7 +301,7 @@ def test_git_commit_is_unknown_outside_a_checkout_or_without_git(tmp_path, monke
 
 
 def test_case4_best_pair_per_direction(case4):
-    best = report.best_pairs(case4)
+    best = report_data.best_pairs(case4)
     g = case4.grid
     assert set(best) == {"x", "z"}
     for axis in ("x", "z"):
@@ -309,11 +310,11 @@ def test_case4_best_pair_per_direction(case4):
     text = report.case4_best_text(case4)
     for axis, word in (("x", "fore-aft"), ("z", "vertical")):
         row = best[axis][0]
-        assert f"{word} (minimum J_{axis} = {best[axis][1]:.4f}): {report._pair_text(row)}" in text
+        assert f"{word} (minimum J_{axis} = {best[axis][1]:.4f}): {report_data._pair_text(row)}" in text
     summary = report.summary_table({"case4": (case4, compare_with_thesis(case4))})
     cell = summary.rows[0][3].text
-    assert cell.startswith("fore-aft: " + report._pair_text(best["x"][0]))
-    assert "vertical: " + report._pair_text(best["z"][0]) in cell
+    assert cell.startswith("fore-aft: " + report_data._pair_text(best["x"][0]))
+    assert "vertical: " + report_data._pair_text(best["z"][0]) in cell
 
 
 def _expand(numbers: str) -> set:
@@ -478,9 +479,9 @@ def test_reproduce_gravity_builds_every_case_model_with_gravity():
 
     result = run_case("case1", gravity=STANDARD_GRAVITY)
     assert result.gravity == STANDARD_GRAVITY
-    model = report.configuration_model(result, 1.2, 0.4, 300.0)
+    model = report_data.configuration_model(result, 1.2, 0.4, 300.0)
     assert model.preloads
-    assert not report.configuration_model(run_case("case1"), 1.2, 0.4, 300.0).preloads
+    assert not report_data.configuration_model(run_case("case1"), 1.2, 0.4, 300.0).preloads
     meta = report.run_metadata(1.0, report.ReportOptions(cases=("case1",),
                                                          gravity=STANDARD_GRAVITY),
                                report.Road.iso("A"), False, 1)

@@ -11,6 +11,7 @@ import pytest
 from ridecomfort import multibody as mb
 from ridecomfort import verification as vf
 from ridecomfort.thesis.report import build as report
+from ridecomfort.thesis.report import figures as report_figures
 from ridecomfort.iso8608 import synthesize_profile
 from ridecomfort.timedomain import simulate
 
@@ -33,7 +34,7 @@ def verification():
 
 def test_verification_figures_are_drawn(monkeypatch, tmp_path, verification):
     result, scale = verification
-    monkeypatch.setattr(report, "verification_data", lambda fs=None: result)
+    monkeypatch.setattr(report_figures, "verification_data", lambda fs=None: result)
     figs = report._Figures(tmp_path)
     note = report._verification_figures(figs, report.ReportOptions())
     assert "not shown" not in note, note
