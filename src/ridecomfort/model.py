@@ -606,6 +606,9 @@ def first_order_form(mats: Matrices):
     """(A, B) of x' = A x + B u with x = (q, q') for ``M q'' + C q' + K q = Kf u`` (eq. 50-52).
 
     A = [[0, I], [-M^-1 K, -M^-1 C]], B = [0; M^-1 Kf], by solves with M (no explicit inverse).
+    The thesis's plain form, for models without network nodes or road rates (the tests check
+    the time engine against it); the engines use :mod:`ridecomfort.state_space`, which also
+    takes those.
     Raises ValueError if the road also enters through rates (Cf or Mf non-zero), which this
     plain form cannot carry.
 

@@ -24,7 +24,7 @@ from . import metrics as metric_defs
 from . import state_space
 from .errors import RideComfortError
 
-__all__ = ["Readout", "position", "velocity", "derivative", "output_rows"]
+__all__ = ["Readout", "position", "velocity", "derivative", "output_rows", "stacked", "evaluate"]
 
 
 class Readout(tuple):
@@ -187,3 +187,36 @@ def output_rows(model, names, sis):
         else:
             out.append(position(Cq[i], Cu[i], sis, what))
     return out
+
+
+def stacked(readouts) -> tuple:
+    """(R, S, S1) of several readouts as matrices, one row each: y = R x~ + S u + S1 u'.
+
+    Parameters
+    ----------
+    readouts : sequence of Readout
+        The readouts [their output units].
+    """
+    n = len(readouts)
+    return tuple(np.array([r[i] for r in readouts]).reshape(n, -1) for i in range(3))
+
+
+def evaluate(maps: tuple, X: np.ndarray, u: np.ndarray, u_prev: np.ndarray, fs: float):
+    """The readouts' values at samples: R x~_k + S u_k + S1 u'_k, with u'_k the slope of the
+    step that ends at sample k, (u_k - u_{k-1}) fs (the road is linear between samples).
+
+    Parameters
+    ----------
+    maps : (ndarray, ndarray, ndarray)
+        (R, S, S1) from :func:`stacked` [output units per state unit, per m, per m/s].
+    X : ndarray
+        States x~ at the samples [state units], (K, ns).
+    u : ndarray
+        Road heights at the samples [m], (K, m).
+    u_prev : ndarray
+        Road heights one sample earlier [m], (K, m) (u itself where the vehicle is at rest).
+    fs : float
+        Sample rate [Hz].
+    """
+    R, S, S1 = maps
+    return X @ R.T + u @ S.T + ((u - u_prev) * fs) @ S1.T

@@ -307,10 +307,9 @@ def simulate_blocks(model: LinearModel, profile, speed: float, fs: float = DEFAU
         what = f"the acceleration of {nm}"
         acc_names.append(nm)
         acc.append(time_readout.derivative(time_readout.derivative(r, sis, what), sis, what))
-    # one output map for positions/deflections/forces and accelerations:
-    # y = Cy x~ + Dy u + Dy1 u' (u' the slope of the step ending at the sample)
-    Cy, Dy, Dy1 = (np.array([r[i] for r in (*readouts, *acc)]).reshape(
-        len(readouts) + len(acc), -1) for i in range(3))
+    # one output map for positions/deflections/forces and accelerations (u' the slope of the
+    # step ending at the sample)
+    maps = time_readout.stacked([*readouts, *acc])
     road = _ProfileWindow(_pieces(profile))
 
     def heights(k0, k1):
@@ -326,7 +325,7 @@ def simulate_blocks(model: LinearModel, profile, speed: float, fs: float = DEFAU
     def run():
         t, x_front, u = heights(0, 1)
         x_last = initial_state(sis, mats, u[0], model.name)
-        Y0 = (Cy @ x_last + Dy @ u[0])[None, :]
+        Y0 = time_readout.evaluate(maps, x_last[None], u[:1], u[:1], fs)     # at rest
         u_last = u[0]
         for s in range(0, nt - 1, _CHUNK_STEPS):
             e = min(s + _CHUNK_STEPS, nt - 1)
@@ -334,7 +333,7 @@ def simulate_blocks(model: LinearModel, profile, speed: float, fs: float = DEFAU
             u_prev = np.vstack([u_last[None, :], ub[:-1]])
             forcing = u_prev @ G0.T + ub @ G1.T
             X = propagate(Phi, forcing, x_last)
-            Yb = X[1:] @ Cy.T + ub @ Dy.T + ((ub - u_prev) * fs) @ Dy1.T
+            Yb = time_readout.evaluate(maps, X[1:], ub, u_prev, fs)
             x_last, u_last = X[-1], ub[-1]
             if s == 0:           # the first block starts at the equilibrium sample
                 tb, xb = np.concatenate([t, tb]), np.concatenate([x_front, xb])

@@ -88,10 +88,9 @@ def linear_response(model, t, u, K=None) -> np.ndarray:
     Phi, G0, G1 = discretize_foh(sis.A, sis.B, float(t[1] - t[0]))
     x0 = initial_state(sis, mats, u[0], model.name)
     X = propagate(Phi, u[:-1] @ G0.T + u[1:] @ G1.T, x0)
-    rows = time_readout.output_rows(model, model.output_names, sis)
-    R, S, S1 = (np.array([r[i] for r in rows]) for i in range(3))
-    rate = np.vstack([np.zeros_like(u[:1]), np.diff(u, axis=0)]) / float(t[1] - t[0])
-    return X @ R.T + u @ S.T + rate @ S1.T
+    maps = time_readout.stacked(time_readout.output_rows(model, model.output_names, sis))
+    u_prev = np.vstack([u[:1], u[:-1]])                   # at rest before the first sample
+    return time_readout.evaluate(maps, X, u, u_prev, 1.0 / float(t[1] - t[0]))
 
 
 # ---------------------------------------------------------------------- the vehicle's own

@@ -47,7 +47,7 @@ import numpy as np
 from ..errors import ParameterError, RideComfortError
 from ..inputs import parse_toml, read_text_capped
 from ..parameters import suggest
-from ..sweep.spec import SweepSpec, spec_from_table, vehicle_for
+from ..sweep.spec import _TOP_KEYS as _SPEC_KEYS, SweepSpec, spec_from_table, vehicle_for
 from ..sweep.spec import _integer as _count, _number as _finite     # one home for the checks
 from ..vehicles.expressions import ExpressionError, parse as parse_expression
 
@@ -57,8 +57,7 @@ __all__ = ["OptimizeSpec", "Constraint", "load_optimize_spec", "parse_optimize_s
 #: Keys of an optimisation spec of its own (the rest are a sweep spec's).
 _OWN_KEYS = ("variables", "objectives", "constraints", "combine", "population", "generations",
              "polish")
-_SWEEP_KEYS = ("vehicle", "seed", "speeds_kmh", "road_classes", "road_waviness", "road_breaks",
-               "gravity", "axle_positions", "tol", "chunk_size", "title", "fixed", "networks")
+_SWEEP_KEYS = tuple(k for k in _SPEC_KEYS if k not in ("design", "samples", "parameters"))
 SENSES = ("min", "max")
 DEFAULT_GENERATIONS = 100
 MAX_DESIGNS = 10_000          # population x generations x conditions refused above 1e7
