@@ -215,3 +215,20 @@ def test_a_constraint_holds_in_every_condition():
     assert max(travel) <= 0.012 * (1 + 1e-6)
     assert max(travel) > 0.012 * 0.98                  # active: comfort wants more travel
     assert min(travel) < 0.5 * max(travel)             # class A travels a quarter of B's
+
+
+def test_the_memo_forgets_old_designs_but_not_those_asked_for():
+    """A population that repeats designs already known, asked when the memo is full: every row
+    is still answered, and each equals a fresh evaluation (the memo once dropped known rows)."""
+    from ridecomfort.design.search import _Memo
+
+    spec = _quarter(generations=1)
+    memo = _Memo(design.DesignProblem(spec, ChunkRunner()), size=4)
+    U1 = np.array([[0.1, 0.2], [0.3, 0.4], [0.5, 0.6]])
+    U2 = np.array([[0.3, 0.4], [0.7, 0.8], [0.9, 0.1]])       # one known, two new: over 4
+    memo(U1)
+    F, G = memo(U2)
+    fresh = design.DesignProblem(spec, ChunkRunner())
+    m = fresh.metrics(fresh.values(U2))
+    np.testing.assert_allclose(F, fresh.objectives(m), rtol=1e-12)
+    np.testing.assert_allclose(G, fresh.violations(m), rtol=1e-12)

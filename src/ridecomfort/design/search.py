@@ -76,8 +76,9 @@ class _Memo:
             G = self.problem.violations(m)
             F = np.where(np.isfinite(F), F, np.inf)
             G = np.where(np.isfinite(G), G, np.inf)
-            if len(self.rows) + len(todo) > self.size:
-                self.rows.clear()
+            if len(self.rows) + len(todo) > self.size:    # forget all but this call's designs
+                wanted = set(keys)
+                self.rows = {k: v for k, v in self.rows.items() if k in wanted}
             for k, f, g in zip(todo, F, G):
                 self.rows[k] = (f, g)
         if not keys:                     # scipy asks for no design when none is feasible
