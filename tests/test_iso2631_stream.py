@@ -51,7 +51,7 @@ def test_signal_statistics_equal_the_whole_record_functions():
 
 
 def test_band_mean_square_is_the_ideal_band_pass_segment_by_segment():
-    from ridecomfort.timedomain import _ideal_band_pass
+    from ridecomfort.time_metrics import ideal_band_pass as _ideal_band_pass
 
     fs = 1000.0
     t = np.arange(200_000) / fs
