@@ -72,9 +72,9 @@ def time_ridecomfort(model, engine="update", threads=None):
     return time.perf_counter() - t0, {k: np.asarray(ev.metrics[k]) for k in METRICS}
 
 
-def _delayed(H, plan, level, rows):
+def _delayed(H, plan, level, part, rows):
     """sum_n H_n(jw) e_n(w) for the plan's outputs: H (n_out, n_in, nf) -> (1, n_needed, nf)."""
-    E = plan.tables(level)[1]
+    E = plan.tables(level, part)[1]
     return np.einsum("onf,nf->of", H[rows], E)[None]
 
 
@@ -89,10 +89,10 @@ def time_python_control(model, plan):
     for i in range(A.shape[0]):                 # the per-configuration loop is the method
         sys_ = control.ss(A[i], B[i], C, D)
 
-        def response(sel, level):
-            w = plan.tables(level)[0]
+        def response(sel, level, part):
+            w = plan.tables(level, part)[0]
             H = np.asarray(control.frequency_response(sys_, w).complex)   # (n_out, n_in, nf)
-            return _delayed(H, plan, level, rows)
+            return _delayed(H, plan, level, part, rows)
 
         ms[i] = plan.integrate(response, 1)[0][0]
     return time.perf_counter() - t0, metrics_of(model, plan, ms)
@@ -109,11 +109,11 @@ def time_thesis_method(model, plan):
     for i in range(A.shape[0]):
         tfs = [ss2tf(A[i], B[i], C, D, input=n) for n in range(B.shape[-1])]   # eq. 50-56 -> b/a
 
-        def response(sel, level):
-            s = 1j * plan.tables(level)[0]
+        def response(sel, level, part):
+            s = 1j * plan.tables(level, part)[0]
             H = np.stack([np.stack([np.polyval(num[o], s) for o in range(C.shape[0])])
                           / np.polyval(den, s) for num, den in tfs], axis=1)
-            return _delayed(H, plan, level, rows)
+            return _delayed(H, plan, level, part, rows)
 
         ms[i] = plan.integrate(response, 1)[0][0]
     return time.perf_counter() - t0, metrics_of(model, plan, ms)
@@ -143,12 +143,6 @@ def python_control_backend() -> str:
     # instead of one numpy solve per frequency
     return (f"python-control {control.__version__}, "
             f"{'slycot (tb05ad)' if control.slycot_check() else 'no slycot: numpy solve per frequency'}")
-
-
-def nodes_per_configuration(plan, level: np.ndarray) -> np.ndarray:
-    """Frequency nodes a configuration costs: every level up to the one it converged on."""
-    sizes = np.cumsum([plan.grid(lev).f.size for lev in range(int(level.max()) + 1)])
-    return sizes[level]
 
 
 def main(argv=None) -> int:
@@ -198,8 +192,7 @@ def main(argv=None) -> int:
     ref = reference(model_of(values, slices[0][:n_check]))
     errors = {name: max_rel(got, ref) for name, got in first.items()}
 
-    level = evaluate(model, SPEED, ROAD).details["grid_level"]
-    nodes = nodes_per_configuration(plan, level)
+    nodes = evaluate(model, SPEED, ROAD).details["nodes"]    # every level of every panel
     slow_idx = np.concatenate(slices)
     rates = {"ridecomfort_configs_per_s": 1 / median["rc"],
              "python_control_configs_per_s": 1 / median["pc"],

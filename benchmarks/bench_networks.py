@@ -32,7 +32,7 @@ import time
 import numpy as np
 
 from ridecomfort import modification, networks
-from ridecomfort.frequency import evaluate, integration_plan
+from ridecomfort.frequency import evaluate
 from ridecomfort.iso8608 import Road
 from ridecomfort.vehicles.tractor_semitrailer import default_parameters, tractor_semitrailer
 
@@ -56,14 +56,12 @@ def batch(layout: str | None, values: dict):
 
 
 def timed(model, engine: str, tol: float = 1e-4) -> tuple[float, float]:
-    """(seconds, mean frequency nodes per configuration of the grid it converged on)."""
+    """(seconds, mean frequency nodes a configuration was solved at)."""
     modification.clear_cache()
     t0 = time.perf_counter()
     ev = evaluate(model, SPEED, ROAD, engine=engine, threads=1, tol=tol)
     seconds = time.perf_counter() - t0
-    plan = integration_plan(model, SPEED, ROAD)
-    levels = np.ravel(ev.details["grid_level"])
-    return seconds, float(np.mean([plan.node_count(int(lv)) for lv in levels]))
+    return seconds, float(np.mean(ev.details["nodes"]))
 
 
 def main(argv=None) -> int:

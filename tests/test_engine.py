@@ -48,7 +48,7 @@ def test_quadrature_error_against_a_dense_reference(panels_per_decade):
     options = {} if panels_per_decade is None else {"panels_per_decade": panels_per_decade}
     ev = evaluate(model, 25.0, ROAD, **options)
     ref = evaluate(model, 25.0, ROAD, tol=1e-10, engine="direct")
-    assert ref.grid.size >= 2 * ev.grid.size
+    assert np.all(ref.details["nodes"] > ev.details["nodes"])  # the reference is finer
     worst = np.zeros(24)
     for k in ev.metrics:
         err = np.abs(ev.metrics[k] / ref.metrics[k] - 1)

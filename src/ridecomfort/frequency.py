@@ -73,7 +73,7 @@ from .integration import (COMFORT_BAND, DEFAULT_TOL, MAX_NODES, MAX_SPEED, MIN_S
                           check_speed_range, integration_plan)
 from .iso8608 import Road
 from .model import LinearModel, Matrices
-from .quadrature import PanelGrid
+from .quadrature import NODES, PanelGrid
 from .solve_accuracy import ACCURACY_SHARE, _check_accuracy, _check_connected
 from .spectra import ENGINES, Spectra, _check_engine, frf, response_spectra, road_phasors
 
@@ -101,10 +101,12 @@ class Evaluation:
 
     ``metrics`` maps metric name to its value [SI unit of the metric] (float, or an array for a
     batch); ``quadrature_error`` maps each to the estimated relative error of the RMS value (the
-    largest over a batch); ``grid`` is the finest frequency grid any configuration needed.
+    largest over a batch); ``grid`` is the whole grid of the deepest level any panel of any
+    configuration needed (:meth:`IntegrationPlan.integrate` refines panels one by one).
     ``details`` holds per-configuration diagnostics as arrays of the batch shape: ``"error"`` the
-    estimated relative quadrature error of the worst metric, ``"grid_level"`` the refinement level
-    used (0 = coarsest), ``"direct"`` whether the modal engine handed the configuration to the
+    estimated relative quadrature error of the worst metric, ``"grid_level"`` the deepest
+    refinement level of its panels (0 = coarsest), ``"nodes"`` the frequencies it was solved at
+    (each panel on every level up to its own), ``"direct"`` whether the modal engine handed the configuration to the
     direct solve, ``"modified"`` whether the ``"update"`` engine computed it; and ``"engine"``.
 
     Attributes
@@ -158,7 +160,8 @@ def _evaluate_part(model, mats: Matrices, plan: IntegrationPlan, engine: str, mo
     suspect, reference = _check_accuracy(model, mats, plan, index)
     b = mats.M.shape[0]
     ms = np.empty((b, len(plan.metrics)))
-    err, level = np.empty((b, len(plan.metrics))), np.empty(b, dtype=int)
+    err = np.empty((b, len(plan.metrics)))
+    level = np.empty((b, plan.panel_count), dtype=int)             # per level-0 panel
     path = np.zeros(b, dtype=int)
     todo = np.arange(b)
     configs = todo if index is None else np.asarray(index)      # in the model's batch
@@ -178,10 +181,10 @@ def _evaluate_part(model, mats: Matrices, plan: IntegrationPlan, engine: str, mo
         ref[np.flatnonzero(suspect)] = np.arange(int(suspect.sum()))
         forms = _verified(forms, sub, plan, reference, ref[todo])
     for form in forms:
-        def response(sel, lev, form=form):
-            w, E, _ = plan.tables(lev)
+        def response(sel, lev, part, form=form):
+            w, E, _ = plan.tables(lev, part)
             return _response(form, sel, w, E, plan.Cq, plan.Cu, power=True,
-                             combos=plan.combos(lev))
+                             combos=plan.combos(lev, part))
         rows = todo[form.idx]
         try:
             ms[rows], err[rows], level[rows] = plan.integrate(response, form.idx.size,
@@ -313,12 +316,13 @@ def _integrate_modified(mod, plan: IntegrationPlan, ms, err, level, configs=None
     b = mod.k.shape[0]
     reliable = np.ones(b, dtype=bool)
 
-    def response(sel, lev):
-        w, E, _ = plan.tables(lev)
+    def response(sel, lev, part):
+        w, E, _ = plan.tables(lev, part)    # a refined panel's base receptances alone
         shared = modification.base_receptances(mod, w, E, plan.Cq, plan.Cu)
         if shared is None:
             raise _NoBase
-        Y2, ok = modification.modified_response(mod, shared, sel, w, combos=plan.combos(lev))
+        Y2, ok = modification.modified_response(mod, shared, sel, w,
+                                                combos=plan.combos(lev, part))
         reliable[sel[~ok]] = False
         return Y2
 
@@ -454,7 +458,8 @@ def _evaluation(model, plan, batch, ms, err, level, path, engine) -> Evaluation:
         units[vs.name] = vs.unit
         desc[vs.name] = vs.description
     metrics = {k: shape(v) for k, v in metrics.items()}
-    details = {"error": shape(err.max(axis=-1)), "grid_level": shape(level),
+    details = {"error": shape(err.max(axis=-1)), "grid_level": shape(level.max(axis=-1)),
+               "nodes": shape((NODES.size * (2**(level + 1) - 1)).sum(axis=-1)),
                "direct": shape(path == 1), "modified": shape(path == 2), "engine": engine}
-    return Evaluation(metrics, units, desc, qerr, plan.grid(int(level.max())), plan.speed,
+    return Evaluation(metrics, units, desc, qerr, plan.grid(int(level.max(initial=0))), plan.speed,
                       plan.road, details)

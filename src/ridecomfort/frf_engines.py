@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import modification, state_space
+from .batching import block_size
 from .causes import _because
 from .errors import UnstableModelError
 from .model import LinearModel, Matrices
@@ -564,8 +565,9 @@ def _modal_response(form: _ModalForm, sel, w, E, Cq_out, Cu_out, power: bool = F
         np.empty((k, k_modes, n), complex), np.empty((k, n_out, n), complex),
         np.empty((k, n_out, n))))
 
-    for s in range(0, len(sel), _BLOCK):
-        blk = sel[s:s + _BLOCK]
+    block = block_size(_BLOCK, _FREQ_CHUNK, w.size)
+    for s in range(0, len(sel), block):
+        blk = sel[s:s + block]
         k = len(blk)
         lam, L = form.lam[blk][:, :, None], form.L[blk]
         decay, freq = -lam.real, lam.imag
@@ -652,8 +654,9 @@ def _pair_response(form: _PairForm, sel, w, E, Cq_out, Cu_out, power: bool = Fal
         np.empty((k, 2 * h, 2 * n)), np.empty((k, h, n), complex),
         np.empty((k, n_out, 2 * n)), np.empty((k, n_out, n))))
 
-    for s in range(0, len(sel), _BLOCK):
-        blk = sel[s:s + _BLOCK]
+    block = block_size(_BLOCK, _PAIR_FREQ_CHUNK, w.size)
+    for s in range(0, len(sel), block):
+        blk = sel[s:s + block]
         k = len(blk)
         R, Lr = form.R[blk], form.Lr[blk]
         a, mag2 = form.a[blk][..., None], form.mag2[blk][..., None]

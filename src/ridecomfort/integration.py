@@ -18,11 +18,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import iso8608, metrics as metric_defs, modification
+from .batching import block_size
 from .errors import RideComfortError
 from .frf_engines import _BLOCK
 from .iso8608 import Road
 from .model import LinearModel
-from .quadrature import PanelGrid, refined_grid, refined_node_count
+from .quadrature import NODES, PanelGrid, refined_grid, refined_node_count
 
 __all__ = [
     "COMFORT_BAND", "DEFAULT_TOL", "PANELS_PER_DECADE", "MIN_SPEED", "MAX_SPEED", "MAX_NODES",
@@ -51,6 +52,8 @@ MAX_SPEED = 500 / 3.6
 #: vehicle needs ~500 at 90 km/h and ~1.5e5 at MIN_SPEED.
 MAX_NODES = 500_000
 
+# Frequencies of a full block of configurations in :meth:`IntegrationPlan.panel_sums`.
+_SUM_NODES = 512
 # Check frequencies per configuration, log-spaced over the whole grid (both band edges included).
 _N_CHECK = 6
 
@@ -157,33 +160,37 @@ class IntegrationPlan:
         hi = max(b[2] for b in self.bands)
         return np.geomspace(lo, hi, _N_CHECK)
 
-    def tables(self, level: int):
-        """(w [rad/s], E (m, nf) road phasors, W (n_metrics, nf, 2)) of a level.
+    def tables(self, level: int, part: slice = slice(None)):
+        """(w [rad/s], E (m, nf) road phasors, W (n_metrics, nf, 2)) on the nodes ``part`` of
+        a level's grid.
 
         W holds Kronrod and Gauss weights times |(jw)^d W(f)|^2 Gd(f), so a metric's mean square
-        is |H(f)|^2 @ W; cached per level (thread-safe).
+        is |H(f)|^2 @ W; cached per level and part (thread-safe): a refined panel's alone.
 
         Parameters
         ----------
         level : int
             Refinement level, 0 = coarsest.
+        part : slice
+            The nodes of the level's grid (default all; :meth:`panels`).
         """
+        key = _key(level, part)
         with self._lock:
-            if level not in self._tables:
-                self._tables[level] = self._make_tables(level)
-        return self._tables[level]
+            if key not in self._tables:
+                self._tables[key] = self._make_tables(level, part)
+        return self._tables[key]
 
-    def _make_tables(self, level: int):
+    def _make_tables(self, level: int, part: slice):
         grid = self.grid(level)
-        f = grid.f
+        f = grid.f[part]
         W = np.empty((len(self.metrics), f.size, 2))
         with np.errstate(over="ignore", invalid="ignore"):     # checked just below
             gd = self.road.temporal_psd(f, self.speed)
             for i, metric in enumerate(self.metrics):
                 base = metric_defs.frequency_gain(metric, f) * gd
                 band = metric_defs.band_name(metric.band)
-                W[i, :, 0] = base * grid.weights[band]
-                W[i, :, 1] = base * grid.gauss[band]
+                W[i, :, 0] = base * grid.weights[band][part]
+                W[i, :, 1] = base * grid.gauss[band][part]
         if not np.all(np.isfinite(W)):
             raise RideComfortError(
                 f"the road PSD (Gd(n0) = {self.road.gd0:g} m^3, w = {self.road.waviness_text}) at "
@@ -192,27 +199,71 @@ class IntegrationPlan:
         E = np.exp(-2j * np.pi * f[None, :] * self.delays[:, None])
         return 2 * np.pi * f, E, W
 
-    def combos(self, level: int) -> tuple:
+    def combos(self, level: int, part: slice = slice(None)) -> tuple:
         """The metrics that combine outputs (``MetricSpec.terms``) as the engines' combined
-        signals on the level's nodes: ``(row, ((row_k, alpha_k(w)), ...))`` with
-        alpha_k = factor (j w)^(d_k - d) (:func:`~ridecomfort.modification.combined_power`);
+        signals on the nodes ``part`` of a level's grid: ``(row, ((row_k, alpha_k(w)), ...))``
+        with alpha_k = factor (j w)^(d_k - d) (:func:`~ridecomfort.modification.combined_power`);
         the engines deliver their |.|^2 after the outputs' |Y|^2.
 
         Parameters
         ----------
         level : int
             Refinement level, 0 = coarsest.
+        part : slice
+            The nodes of the level's grid (default all).
         """
         if not any(self.terms):
             return ()
-        jw = 1j * self.tables(level)[0]
-        with self._lock:                 # once per level, like the tables
-            key = ("combos", level)
+        jw = 1j * self.tables(level, part)[0]
+        key = ("combos",) + _key(level, part)
+        with self._lock:                 # once per level and part, like the tables
             if key not in self._tables:
                 self._tables[key] = tuple(
                     (int(self.out_rows[i]), tuple((r, factor * jw**d) for r, d, factor in t))
                     for i, t in enumerate(self.terms) if t)
             return self._tables[key]
+
+    @property
+    def panel_count(self) -> int:
+        """Panels of level 0 [-]; :meth:`integrate` refines each on its own."""
+        return self.node_count(0) // NODES.size
+
+    @property
+    def _refinement(self) -> tuple:
+        """(per metric the share of its tolerance a panel has: 1 / the panels in its band,
+        :attr:`finest_level`), made once per plan."""
+        if "refinement" not in self._tables:      # the same values if two threads make them
+            W = self.tables(0)[2]
+            in_band = (W[..., 0].reshape(W.shape[0], -1, NODES.size) != 0).any(axis=-1)
+            self._tables["refinement"] = (1.0 / np.maximum(in_band.sum(axis=-1), 1),
+                                          self.finest_level)
+        return self._tables["refinement"]
+
+    @property
+    def finest_level(self) -> int:
+        """The deepest level any panel may reach: ``max_refinements``, or less where that
+        level's whole grid would exceed :data:`MAX_NODES` (the update engine's base receptances
+        are computed on a level's whole grid) [-]."""
+        level, nodes = 0, self.node_count(0)      # each level doubles the nodes
+        while level < self.max_refinements and nodes * 2 ** (level + 1) <= MAX_NODES:
+            level += 1
+        return level
+
+    def panels(self, level: int, first: int, count: int = 1) -> slice:
+        """The nodes of the level's grid that refine level-0 panels ``first ... first + count
+        - 1`` (15 2^level each).
+
+        Parameters
+        ----------
+        level : int
+            Refinement level, 0 = coarsest.
+        first : int
+            The first level-0 panel.
+        count : int
+            How many consecutive level-0 panels.
+        """
+        size = NODES.size * 2 ** int(level)
+        return slice(first * size, (first + count) * size)
 
     def mean_squares(self, Y: np.ndarray, level: int, configs=None):
         """Mean squares and estimated relative RMS errors of each metric, shapes (b, n_metrics).
@@ -234,36 +285,61 @@ class IntegrationPlan:
         configs : ndarray of int, optional
             Indices of the rows' configurations in the model's flattened batch (default 0 ... b-1).
         """
-        W = self.tables(level)[2]
+        kg = self.panel_sums(Y, level, slice(None), configs).sum(axis=2)
+        return kg[..., 0], _relative_error(kg)
+
+    def panel_sums(self, Y: np.ndarray, level: int, part: slice, configs=None) -> np.ndarray:
+        """Kronrod and Gauss sums of each metric over each level-0 panel that the nodes
+        ``part`` of the level refine, (b, n_metrics, n_panels, 2) [metric unit^2].
+
+        ``Y`` (b, n_outputs_needed, nodes of ``part``) as for :meth:`mean_squares`.
+
+        Parameters
+        ----------
+        Y : ndarray
+            Output FRFs [output unit per m of road] (complex) or their squared magnitudes (real),
+            (b, n_outputs_needed, nf), then the combined signals' rows.
+        level : int
+            Refinement level, 0 = coarsest.
+        part : slice
+            The nodes of the level's grid Y is on (:meth:`panels`).
+        configs : ndarray of int, optional
+            Indices of the rows' configurations in the model's flattened batch (default 0 ... b-1).
+        """
+        W = self.tables(level, part)[2]
         which = [i for i, t in enumerate(self.terms) if t]
         if np.iscomplexobj(Y):
             S = Y.real**2 + Y.imag**2
             if which:
-                S = np.concatenate([S, modification.combined_power(Y, self.combos(level))], 1)
+                combos = self.combos(level, part)
+                S = np.concatenate([S, modification.combined_power(Y, combos)], 1)
         else:
             S = Y
         if self.forces:
-            S = self._force_power(S, level, configs)
+            S = self._force_power(S, level, part, configs)
         if S.shape[1] != len(self.outputs) + len(which):
             raise ValueError(f"{S.shape[1]} response rows for {len(self.outputs)} outputs and "
                              f"{len(which)} combined signals")
-        combined = (S[:, len(self.outputs):], which) if which else None
-        # one (1, nf) @ (nf, 2) product per configuration, in slices of the batch: a configuration's
-        # sums must not depend on how many others share a product (BLAS kernels differ at the
-        # edges), and no product may be big enough for BLAS to thread it
-        kg = np.empty((S.shape[0], len(self.metrics), 2))
-        for s in range(0, S.shape[0], _BLOCK):
-            for i, r in enumerate(self.out_rows):
-                kg[s:s + _BLOCK, i] = (S[s:s + _BLOCK, r, None, :] @ W[i])[:, 0]
-            if combined is not None:
-                for j, i in enumerate(combined[1]):
-                    kg[s:s + _BLOCK, i] = (combined[0][s:s + _BLOCK, j, None, :] @ W[i])[:, 0]
-        err = np.abs(kg[..., 0] - kg[..., 1]) / np.maximum(2 * kg[..., 0], 1e-300)
-        return kg[..., 0], err
+        size = NODES.size * 2 ** int(level)
+        n = S.shape[-1] // size
+        W = W.reshape(len(self.metrics), n, size, 2)
+        rows = [int(r) for r in self.out_rows]
+        for j, i in enumerate(which):
+            rows[i] = len(self.outputs) + j
+        # one (1, size) @ (size, 2) product per configuration and panel, in slices of the batch:
+        # a configuration's sums must not depend on how many others share a product (BLAS
+        # kernels differ at the edges), and no product may be big enough for BLAS to thread it
+        kg = np.empty((S.shape[0], len(self.metrics), n, 2))
+        block = block_size(_BLOCK, _SUM_NODES, S.shape[-1])
+        for s in range(0, S.shape[0], block):
+            blk = S[s:s + block]
+            for i, r in enumerate(rows):
+                kg[s:s + block, i] = (blk[:, r].reshape(-1, n, 1, size) @ W[i])[:, :, 0]
+        return kg
 
-    def _force_power(self, S: np.ndarray, level: int, configs) -> np.ndarray:
+    def _force_power(self, S: np.ndarray, level: int, part: slice, configs) -> np.ndarray:
         """S with each force output's row times |Z(jw)|^2 of its configuration (a copy)."""
-        w = self.tables(level)[0]
+        w = self.tables(level, part)[0]
         configs = np.arange(S.shape[0]) if configs is None else np.asarray(configs)
         S = S.copy()
         for row, law in self.forces:
@@ -271,40 +347,80 @@ class IntegrationPlan:
         return S
 
     def integrate(self, response, b: int, configs=None):
-        """Run the refinement sequence over ``b`` configurations.
+        """Integrate ``b`` configurations, refining each level-0 panel on its own.
 
-        ``response(sel, level)`` returns the FRFs (len(sel), n_outputs_needed, nf) of the
-        configurations ``sel`` on the level's nodes (a force output: its strut coordinate's).
-        Each configuration keeps the coarsest level whose every estimate is <= ``tol``.
-        ``configs`` (b,): their indices in the model's flattened batch (default 0 ... b-1), for
-        the force outputs' impedances. Returns mean squares and errors (b, n_metrics) and the
-        level used (b,); raises :class:`RideComfortError` if some never converge.
+        ``response(sel, level, part)`` returns the FRFs (len(sel), n_outputs_needed, nodes) of
+        the configurations ``sel`` on the nodes ``part`` (a slice) of the level's grid (a force
+        output: its strut coordinate's). Every configuration starts on the whole level-0 grid.
+        While the estimated error of one of its metrics (:meth:`mean_squares`, summed over its
+        panels at their levels) exceeds ``tol``, each panel whose own estimate exceeds its share
+        ``tol / n`` of that metric's (n: the panels in the metric's band) goes one level deeper,
+        and its worst panel in any case (a bisection cuts a smooth panel's estimate ~2^14-fold).
+        The panels of a call, their nodes and the order of every sum depend on the configuration
+        alone, so its result does not depend on its batch. ``configs`` (b,): their indices in
+        the model's flattened batch (default 0 ... b-1), for the force outputs' impedances.
+        Returns mean squares and errors (b, n_metrics) and the level of each level-0 panel
+        (b, :attr:`panel_count`); raises :class:`NotConverged` if a panel would have to go
+        deeper than :attr:`finest_level`.
 
         Parameters
         ----------
         response : callable
-            ``response(sel, level)``: the FRFs of configurations ``sel`` on the level's nodes.
+            ``response(sel, level, part)``: the FRFs of configurations ``sel`` on the nodes
+            ``part`` of the level's grid.
         b : int
             Number of configurations.
         configs : ndarray of int, optional
             Indices of the rows' configurations in the model's flattened batch (default 0 ... b-1).
         """
         configs = np.arange(b) if configs is None else np.asarray(configs)
-        ms = np.empty((b, len(self.metrics)))
-        err = np.empty((b, len(self.metrics)))
-        level = np.full(b, -1)
-        active = np.arange(b)
-        for lev in range(self.max_refinements + 1):
-            if lev and self.node_count(lev) > MAX_NODES:
-                lev -= 1
-                break
-            m, e = self.mean_squares(response(active, lev), lev, configs[active])
+        every = np.arange(b)
+        sums = self.panel_sums(response(every, 0, slice(None)), 0, slice(None), configs)
+        # Kronrod and Gauss sums per configuration, metric and level-0 panel, the panels last
+        kron, gauss = (np.ascontiguousarray(sums[..., i]) for i in (0, 1))
+        levels = np.zeros((b, kron.shape[2]), dtype=int)
+        ms, err = np.empty((b, len(self.metrics))), np.empty((b, len(self.metrics)))
+        active = every
+        while True:
+            k, g = (kron, gauss) if active.size == b else (kron[active], gauss[active])
+            m = k.sum(axis=-1)
+            e = np.abs(m - g.sum(axis=-1)) / np.maximum(2 * m, 1e-300)
             done = e.max(axis=-1) <= self.tol
-            ms[active[done]], err[active[done]], level[active[done]] = m[done], e[done], lev
-            active, worst, worst_ms = active[~done], e[~done], m[~done]
+            ms[active[done]], err[active[done]] = m[done], e[done]
+            todo = ~done
+            active, m, e = active[todo], m[todo], e[todo]
             if not active.size:
-                return ms, err, level
-        raise NotConverged.of(self, lev, active, worst, worst_ms)
+                return ms, err, levels
+            # each panel's error relative to its metric's mean square, where the metric fails:
+            # those over their share of the tolerance go deeper, and the worst in any case
+            share, finest = self._refinement
+            local = np.abs(k[todo] - g[todo]) / np.maximum(2 * m[..., None], 1e-300)
+            local[e <= self.tol] = 0.0
+            deeper = (local > self.tol * share[:, None]).any(axis=1)
+            deeper[np.arange(active.size), local.max(axis=1).argmax(axis=-1)] = True
+            new = levels[active] + deeper
+            stuck = (new > finest).any(axis=1)
+            if stuck.any():
+                raise NotConverged.of(self, finest, active[stuck], e[stuck], m[stuck])
+            for lev in np.unique(new[deeper]):
+                for p in np.unique(np.nonzero(deeper & (new == lev))[1]):
+                    sel = active[deeper[:, p] & (new[:, p] == lev)]
+                    part = self.panels(lev, p)
+                    sums = self.panel_sums(response(sel, lev, part), lev, part, configs[sel])
+                    kron[sel, :, p], gauss[sel, :, p] = sums[:, :, 0, 0], sums[:, :, 0, 1]
+            levels[active] = new
+
+
+def _key(level: int, part: slice) -> tuple:
+    """The cache key of a level's nodes ``part``."""
+    return (int(level),) + ((part.start, part.stop) if part != slice(None) else ())
+
+
+def _relative_error(kg: np.ndarray, scale=None) -> np.ndarray:
+    """|K15 - G7| / (2 K15) of Kronrod and Gauss sums ``kg`` (..., 2), against ``scale`` (the
+    Kronrod sum's own by default): half the relative error of a mean square, the RMS's [-]."""
+    scale = kg[..., 0] if scale is None else scale
+    return np.abs(kg[..., 0] - kg[..., 1]) / np.maximum(2 * scale, 1e-300)
 
 
 class NotConverged(RideComfortError):

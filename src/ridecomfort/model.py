@@ -42,7 +42,7 @@ from .metrics import MetricSpec, VectorSum  # noqa: F401  (their home; imported 
 
 __all__ = [
     "Coefficients", "InertiaTerm", "Strut", "NetworkTerm", "PreloadTerm", "Output", "RoadInput", "MetricSpec",
-    "VectorSum", "Matrices", "LinearModel", "first_order_form", "with_inputs",
+    "VectorSum", "Matrices", "LinearModel", "first_order_form", "with_inputs", "nodal_pattern", "nodal_impedance",
 ]
 
 Coefficients = Mapping[str, object]
@@ -194,28 +194,81 @@ class NetworkTerm:
         batch : tuple of int
             Batch shape of the model; the result is batch + (nf,).
         """
-        K, C, B = self.nodal_matrices(batch)
-        w = np.asarray(w, dtype=float)
+        return nodal_impedance(*self.nodal_matrices(batch), w)
 
-        def entry(i, j):                # Z_ij = K_ij + j w C_ij - w^2 B_ij, batch + (nf,)
-            return (K[..., i, j][..., None] - w ** 2 * B[..., i, j][..., None]
-                    + 1j * w * C[..., i, j][..., None])
 
-        z = entry(0, 0)
-        m = K.shape[-1] - 2
-        if m == 1:                      # the common cases written out (solve is slow on 1x1)
-            z = z - entry(0, 2) ** 2 / entry(2, 2)
-        elif m == 2:
-            a, b_, d = entry(2, 2), entry(2, 3), entry(3, 3)
-            x, y = entry(0, 2), entry(0, 3)
-            z = z - (x * x * d - 2 * x * y * b_ + y * y * a) / (a * d - b_ * b_)
-        elif m > 2:
-            jw = (1j * w)[:, None, None]
-            Z = K[..., None, :, :] + jw * C[..., None, :, :] + jw ** 2 * B[..., None, :, :]
-            zi = Z[..., 0, 2:]
-            z = z - np.einsum("...i,...i->...", zi,
-                              np.linalg.solve(Z[..., 2:, 2:], zi[..., None])[..., 0])
-        return z
+def nodal_pattern(K, C, B) -> dict:
+    """Which of K, C, B are non-zero anywhere in the batch, per entry (i, j) of a network's
+    nodal matrices (:meth:`NetworkTerm.nodal_matrices`): ``{(i, j): (k, c, b)}`` of bools, for
+    :func:`nodal_impedance` to skip the zeros.
+
+    Parameters
+    ----------
+    K, C, B : ndarray
+        Nodal stiffness [N/m], damping [N s/m] and inertance [kg], batch + (N, N).
+    """
+    N = K.shape[-1]
+    flat = [X.reshape(-1, N, N) for X in (K, C, B)]
+    return {(i, j): tuple(bool(X[:, i, j].any()) for X in flat)
+            for i in range(N) for j in range(N)}
+
+
+def nodal_impedance(K, C, B, w, pattern: dict | None = None) -> np.ndarray:
+    """Z(j w) [N/m] of a network from its nodal stiffness K [N/m], damping C [N s/m] and
+    inertance B [kg], batch + (N, N) (:meth:`NetworkTerm.nodal_matrices`): the Schur complement
+    of the internal nodes 2 ... N-1 in K + j w C - w^2 B, at terminal 0 (node 1 the fixed one).
+
+    Parameters
+    ----------
+    K, C, B : ndarray
+        Nodal stiffness [N/m], damping [N s/m] and inertance [kg], batch + (N, N).
+    w : ndarray
+        Angular frequencies [rad/s], shape (nf,), > 0.
+    pattern : dict, optional
+        :func:`nodal_pattern` of K, C, B or of a batch they are part of (default: found here).
+    """
+    w = np.asarray(w, dtype=float)
+    w2 = w ** 2
+    shape = K.shape[:-2] + w.shape
+    pattern = nodal_pattern(K, C, B) if pattern is None else pattern
+
+    def entry(i, j):                # Z_ij = K_ij - w^2 B_ij + j w C_ij, batch + (nf,); None if 0
+        has_k, has_c, has_b = pattern[i, j]
+        if not (has_k or has_c or has_b):
+            return None
+        out = np.empty(shape, complex)
+        out.real = (K[..., i, j][..., None] - B[..., i, j][..., None] * w2 if has_b
+                    else K[..., i, j][..., None])
+        out.imag = C[..., i, j][..., None] * w if has_c else 0.0
+        return out
+
+    z = entry(0, 0)
+    z = np.zeros(shape, complex) if z is None else z
+    m = K.shape[-1] - 2
+    if m == 1:                      # the common cases written out (solve is slow on 1x1)
+        x = entry(0, 2)
+        if x is not None:
+            z -= x * x / entry(2, 2)
+    elif m == 2:                    # a chain 0 - 2 - 3 (y = 0), a fork (b_ = 0), or both links
+        a, b_, d = entry(2, 2), entry(2, 3), entry(3, 3)
+        x, y = entry(0, 2), entry(0, 3)
+        if y is None and x is not None and b_ is not None:
+            z -= x * x * d / (a * d - b_ * b_)
+        elif b_ is None:
+            for t, u in ((x, a), (y, d)):
+                if t is not None:
+                    z -= t * t / u
+        elif x is not None or y is not None:
+            x = np.zeros(shape, complex) if x is None else x
+            y = np.zeros(shape, complex) if y is None else y
+            z -= (x * x * d - 2 * x * y * b_ + y * y * a) / (a * d - b_ * b_)
+    elif m > 2:
+        jw = (1j * w)[:, None, None]
+        Z = K[..., None, :, :] + jw * C[..., None, :, :] + jw ** 2 * B[..., None, :, :]
+        zi = Z[..., 0, 2:]
+        z = z - np.einsum("...i,...i->...", zi,
+                          np.linalg.solve(Z[..., 2:, 2:], zi[..., None])[..., 0])
+    return z
 
 
 @dataclass(frozen=True)

@@ -33,7 +33,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .model import LinearModel
+from .batching import block_size
+from .model import LinearModel, nodal_impedance, nodal_pattern
 
 __all__ = [
     "MAX_RANK", "MAX_MULTIPLIER", "MAX_BASE_CONDITION", "Modification", "modification_of",
@@ -47,14 +48,17 @@ MAX_RANK = 6
 MAX_MULTIPLIER = 1e5
 #: Largest (estimated) condition number of the base dynamic stiffness Z0 on the grid [-].
 MAX_BASE_CONDITION = 1e10
-# Base receptances of recent (base, geometry, grid) combinations, e.g. one per speed and grid
-# level in a sweep's worker.
+# Base receptances of recent (base, geometry, nodes) combinations, e.g. per speed the whole
+# level-0 grid and the refined panels in a sweep's worker: at most _CACHE_SIZE entries and
+# _CACHE_BYTES, the newest always kept.
 _CACHE: OrderedDict = OrderedDict()
 _CACHE_LOCK = threading.Lock()
-_CACHE_SIZE = 16
+_CACHE_SIZE = 512
+_CACHE_BYTES = 256 * 2**20
 # Configurations per block of the r x r solves (~r^2 + 2r complex (block, nodes) arrays, in cache
-# for 500-1000 nodes): 16 measured fastest here.
+# for 500-1000 nodes): 16 measured fastest here; more for fewer nodes (batching.block_size).
 _BLOCK = 16
+_BLOCK_NODES = 512
 
 
 @dataclass(frozen=True, eq=False)
@@ -85,10 +89,12 @@ class Modification:
     keep : ndarray of int or None
         The model's DOFs the base has (None: all); a network element whose values vary is
         condensed to its terminals: its internal nodes are not in the base.
-    impedances : tuple of (int, NetworkTerm, ndarray)
-        Per condensed network element: its column in ``A``, the element and the configurations
-        of the model's flattened batch these rows are; its D is its Z(j w) [N/m]
-        (:meth:`~ridecomfort.model.NetworkTerm.impedance`), rank 1 however many links vary.
+    impedances : tuple of (int, tuple of ndarray, ndarray)
+        Per condensed network element: its column in ``A``, its nodal stiffness, damping and
+        inertance (K, C, B) per row (:meth:`~ridecomfort.model.NetworkTerm.nodal_matrices`) with
+        their :func:`~ridecomfort.model.nodal_pattern`, and
+        the configurations of the model's flattened batch these rows are; its D is its Z(j w)
+        [N/m] (:func:`~ridecomfort.model.nodal_impedance`), rank 1 however many links vary.
     """
 
     base: object
@@ -165,7 +171,7 @@ def modification_of(model: LinearModel) -> Modification | None:
     configs = np.arange(n)
     return Modification(base, A, G, k, c, b, tuple(names),
                         keep if dropped else None,
-                        tuple((j, _flat_term(t, batch), configs)
+                        tuple((j, _nodal(_flat_term(t, batch), n), configs)
                               for j, t in enumerate(condensed)))
 
 
@@ -194,14 +200,19 @@ def _flat_term(term, batch):
         for pair, *vals in term.links))
 
 
+def _nodal(term, n: int) -> tuple:
+    """(K, C, B, pattern) of a network term flattened over ``n`` configurations."""
+    K, C, B = term.nodal_matrices((n,))
+    return K, C, B, nodal_pattern(K, C, B)
+
+
 def _impedances(mod: Modification, sel, w: np.ndarray) -> list:
     """(column, Z(j w) of configurations ``sel``, (len(sel), nf)) per condensed network."""
     out = []
-    for j, term, configs in mod.impedances:
+    for j, nodal, configs in mod.impedances:
         rows = configs[sel]
-        sub = replace(term, links=tuple((pair, *(v[rows] for v in vals))
-                                        for pair, *vals in term.links))
-        out.append((j, sub.impedance(w, (len(rows),))))
+        K, C, B, pattern = nodal
+        out.append((j, nodal_impedance(K[rows], C[rows], B[rows], w, pattern)))
     return out
 
 
@@ -232,7 +243,8 @@ def take(mod: Modification, idx) -> Modification:
         Configurations to keep.
     """
     return Modification(mod.base, mod.A, mod.G, mod.k[idx], mod.c[idx], mod.b[idx], mod.names,
-                        mod.keep, tuple((j, t, configs[idx]) for j, t, configs in mod.impedances))
+                        mod.keep, tuple((j, nodal, configs[idx])
+                                        for j, nodal, configs in mod.impedances))
 
 
 def base_receptances(mod: Modification, w: np.ndarray, E: np.ndarray, Cq: np.ndarray,
@@ -264,11 +276,18 @@ def base_receptances(mod: Modification, w: np.ndarray, E: np.ndarray, Cq: np.nda
               mod.A, mod.G, w, E, Cq, Cu)
     digest = hashlib.sha1(b"".join(np.ascontiguousarray(a).tobytes() for a in arrays)).hexdigest()
     with _CACHE_LOCK:
-        if digest not in _CACHE:
+        if digest in _CACHE:
+            _CACHE.move_to_end(digest)
+        else:
             _CACHE[digest] = _base_receptances(mod, w, E, Cq, Cu)
-            while len(_CACHE) > _CACHE_SIZE:
+            while len(_CACHE) > 1 and (len(_CACHE) > _CACHE_SIZE
+                                       or sum(map(_nbytes, _CACHE.values())) > _CACHE_BYTES):
                 _CACHE.popitem(last=False)
         return _CACHE[digest]
+
+
+def _nbytes(shared) -> int:
+    return 0 if shared is None else sum(a.nbytes for a in shared)
 
 
 def _base_receptances(mod: Modification, w, E, Cq, Cu):
@@ -362,15 +381,15 @@ def modified_response(mod: Modification, shared, sel, w: np.ndarray, power: bool
     ok = np.ones(len(sel), dtype=bool)
     w2 = w**2
     sel = np.asarray(sel)
-    networks = _impedances(mod, sel, w)
-    for s in range(0, len(sel), _BLOCK):
-        blk = sel[s:s + _BLOCK]
+    block = block_size(_BLOCK, _BLOCK_NODES, nf)
+    for s in range(0, len(sel), block):
+        blk = sel[s:s + block]
         kb = len(blk)
         D = np.empty((r, kb, nf), complex)                 # k + j w c - w^2 b per element
         np.subtract(mod.k[blk].T[:, :, None], mod.b[blk].T[:, :, None] * w2, out=D.real)
         np.multiply(mod.c[blk].T[:, :, None], w, out=D.imag)
-        for j, Z in networks:                              # a condensed network: Z(j w)
-            D[j] += Z[s:s + kb]
+        for j, Z in _impedances(mod, blk, w):              # a condensed network: Z(j w)
+            D[j] += Z
         z, worst = _solve_modified(P, D, q)
         z *= D
         tmp = np.empty((kb, nf), complex)

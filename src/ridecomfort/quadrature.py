@@ -153,7 +153,11 @@ def panel_grid(bands: tuple, panels_per_decade: float, max_width: float) -> Pane
     lo = min(b[1] for b in bands)
     hi = max(b[2] for b in bands)
     breaks = sorted({v for b in bands for v in b[1:]})
-    edges = panel_edges(lo, hi, breaks, panels_per_decade, max_width)
+    return _grid_on(panel_edges(lo, hi, breaks, panels_per_decade, max_width), tuple(bands))
+
+
+def _grid_on(edges: np.ndarray, bands: tuple) -> PanelGrid:
+    """The Gauss-Kronrod grid on panels ``edges`` [Hz], with each band's weights."""
     a, b = edges[:-1, None], edges[1:, None]
     half = (b - a) / 2
     f = ((a + b) / 2 + half * NODES).ravel()
@@ -169,11 +173,17 @@ def panel_grid(bands: tuple, panels_per_decade: float, max_width: float) -> Pane
     return PanelGrid(f, weights, gauss, edges)
 
 
+@lru_cache(maxsize=64)
 def refined_grid(bands: tuple, panels_per_decade: float, max_width: float, level: int) -> PanelGrid:
-    """Level ``level`` of the refinement sequence: panels doubled ``level`` times [Hz].
+    """Level ``level`` of the refinement sequence [Hz]: every level-0 panel split into
+    ``2**level`` equal panels, in order.
 
-    Level 0 has ``panels_per_decade`` log panels no wider than ``max_width``; each level doubles
-    both densities, so the Gauss-Kronrod error estimate falls by ~2^14 per level on smooth parts.
+    Level 0 (:func:`panel_grid`) has ``panels_per_decade`` log panels no wider than
+    ``max_width``; an equal split of a panel is then no wider than ``max_width / 2**level`` and
+    at least as dense as ``panels_per_decade * 2**level`` per decade, so the Gauss-Kronrod error
+    estimate falls by ~2^14 per level on smooth parts. The ``2**level`` panels of level-0 panel
+    ``p`` are panels ``p 2**level ... (p + 1) 2**level - 1`` of the level: a panel can be refined
+    on its own (:meth:`~ridecomfort.integration.IntegrationPlan.integrate`).
 
     Parameters
     ----------
@@ -186,8 +196,13 @@ def refined_grid(bands: tuple, panels_per_decade: float, max_width: float, level
     level : int
         Refinement level, 0 = coarsest.
     """
-    scale = 2.0 ** int(level)
-    return panel_grid(tuple(bands), panels_per_decade * scale, max_width / scale)
+    coarse = panel_grid(tuple(bands), panels_per_decade, max_width)
+    if not level:
+        return coarse
+    e = coarse.edges
+    split = 2 ** int(level)
+    edges = e[:-1, None] + np.diff(e)[:, None] * (np.arange(split) / split)
+    return _grid_on(np.append(edges.ravel(), e[-1]), tuple(bands))
 
 
 def refined_node_count(bands: tuple, panels_per_decade: float, max_width: float,
@@ -205,8 +220,7 @@ def refined_node_count(bands: tuple, panels_per_decade: float, max_width: float,
     level : int
         Refinement level, 0 = coarsest.
     """
-    scale = 2.0 ** int(level)
     lo = min(b[1] for b in bands)
     hi = max(b[2] for b in bands)
     breaks = sorted({v for b in bands for v in b[1:]})
-    return NODES.size * panel_count(lo, hi, breaks, panels_per_decade * scale, max_width / scale)
+    return NODES.size * panel_count(lo, hi, breaks, panels_per_decade, max_width) * 2 ** int(level)

@@ -345,8 +345,8 @@ def stationary_metrics(model, speed: float, road, K=None) -> dict:
         replace(o, kind="deflection", unit="m", element=None) if o.kind == "force" else o
         for o in model.outputs))
 
-    def response(sel, level):
-        Y = frequency.frf(coordinates, plan.grid(level).f, speed, mats)  # (nf, n_outputs)
+    def response(sel, level, part):
+        Y = frequency.frf(coordinates, plan.grid(level).f[part], speed, mats)  # (nf, n_outputs)
         return np.repeat(Y[:, rows].T[None], len(sel), axis=0)
 
     ms, _, _ = plan.integrate(response, 1)
