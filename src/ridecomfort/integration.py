@@ -2,9 +2,11 @@
 
 Response PSDs are S_r = |W H|^2 Gd(f) (eq. 60, 62, 63) and RMS values their band integrals
 (eq. 61), on :mod:`ridecomfort.quadrature` panels (:class:`IntegrationPlan`). Every configuration
-is integrated on the coarsest grid of a fixed refinement sequence whose embedded Gauss-Kronrod
-error estimate meets the tolerance, so its result does not depend on the other configurations of
-its batch; :class:`NotConverged` says when none does. Speeds outside
+starts on the first grid; its panels are split in two, each on its own, until the embedded
+Gauss-Kronrod error estimate of every RMS value meets the tolerance, so a resonance gets fine
+panels and the rest of the band does not; what is refined depends on the configuration alone,
+so its result does not depend on the other configurations of its batch. :class:`NotConverged`
+says when a panel would have to go deeper than allowed. Speeds outside
 [:data:`MIN_SPEED`, :data:`MAX_SPEED`] and grids over :data:`MAX_NODES` are refused before any
 work is done (:func:`check_speed_range`, :func:`integration_plan`). Any engine that supplies
 the output FRFs on a level's nodes gets the same integration (:mod:`ridecomfort.frequency`
@@ -65,9 +67,10 @@ bands_for = metric_defs.bands_for
 class IntegrationPlan:
     """How a model's metrics are integrated at one speed on one road (eq. 60-63).
 
-    Level ``l`` of the refinement sequence is the panel grid with ``panels_per_decade * 2**l`` log
-    panels per decade, no wider than ``max_width / 2**l`` [Hz] (8 delay-ripple periods at level 0,
-    eq. 57). :meth:`mean_squares` turns output FRFs on a level's nodes into each metric's mean
+    Level 0 has ``panels_per_decade`` log panels per decade, no wider than ``max_width`` [Hz]
+    (8 delay-ripple periods, eq. 57); level ``l`` splits each of them into ``2**l`` equal panels
+    (:func:`~ridecomfort.quadrature.refined_grid`), and :meth:`integrate` takes each level-0
+    panel of a configuration as deep as it needs. :meth:`mean_squares` turns output FRFs on a level's nodes into each metric's mean
     square and its estimated relative RMS error; any engine that supplies the FRFs gets the same
     integration (the benchmark uses this for python-control and ``ss2tf``).
 
@@ -292,19 +295,17 @@ class IntegrationPlan:
         """Kronrod and Gauss sums of each metric over each level-0 panel that the nodes
         ``part`` of the level refine, (b, n_metrics, n_panels, 2) [metric unit^2].
 
-        ``Y`` (b, n_outputs_needed, nodes of ``part``) as for :meth:`mean_squares`.
-
         Parameters
         ----------
         Y : ndarray
-            Output FRFs [output unit per m of road] (complex) or their squared magnitudes (real),
-            (b, n_outputs_needed, nf), then the combined signals' rows.
+            The FRFs or their squared magnitudes on the nodes ``part``, (b, n_outputs_needed,
+            nodes), as for :meth:`mean_squares`.
         level : int
             Refinement level, 0 = coarsest.
         part : slice
             The nodes of the level's grid Y is on (:meth:`panels`).
         configs : ndarray of int, optional
-            Indices of the rows' configurations in the model's flattened batch (default 0 ... b-1).
+            As for :meth:`mean_squares`.
         """
         W = self.tables(level, part)[2]
         which = [i for i, t in enumerate(self.terms) if t]
