@@ -298,8 +298,8 @@ class IntegrationPlan:
         Parameters
         ----------
         Y : ndarray
-            The FRFs or their squared magnitudes on the nodes ``part``, (b, n_outputs_needed,
-            nodes), as for :meth:`mean_squares`.
+            The FRFs [output unit per m of road] or their squared magnitudes on the nodes
+            ``part``, (b, n_outputs_needed, nodes), as for :meth:`mean_squares`.
         level : int
             Refinement level, 0 = coarsest.
         part : slice
