@@ -1,5 +1,6 @@
 # Two entry points on a fresh machine (see README):
 #   make reproduce   set up .venv and rebuild every thesis table and figure into report/
+#                    (and, once, the layout study into out/layouts/)
 #   make test        set up .venv and run the test suite
 PYTHON ?= python3
 VENV   := .venv
@@ -23,8 +24,14 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet -e '.[test,bench]'
 	touch $(STAMP)
 
-reproduce: $(STAMP)
-	$(BIN)/ridecomfort reproduce --out report
+# The layout study (90 optimisations, minutes) is made once and reused; delete out/layouts to
+# recompute it (it is remade when the install or the study's code changes).
+LAYOUTS := out/layouts/layouts.json
+$(LAYOUTS): $(STAMP) src/ridecomfort/thesis/layout_study.py
+	$(BIN)/ridecomfort study layouts --workers $$(nproc 2>/dev/null || echo 2) --out out/layouts
+
+reproduce: $(STAMP) $(LAYOUTS)
+	$(BIN)/ridecomfort reproduce --out report --layouts $(LAYOUTS)
 	@echo "report: open report/index.html; the CLI is .venv/bin/ridecomfort"
 
 test: $(STAMP)

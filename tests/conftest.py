@@ -55,6 +55,17 @@ def pytest_make_collect_report(collector):
     fail_missing_extra_in_ci(outcome.get_result())
 
 
+def small_layout_study() -> str:
+    """layouts.json of a small real layout study (the seat's vertical element, S1 and S3, a
+    small budget) with one comfort-vs-travel front, as ``study layouts`` writes it."""
+    from ridecomfort.thesis import layout_study as study
+    results = study.run_layout_study(sites=("seat vertical",), layouts=("S1", "S3"),
+                                     population=8, generations=4)
+    front = study.comfort_travel_front("seat vertical", "S3", population=8, generations=4)
+    return study.study_json(results, [{"site": "seat vertical", "layout": "S3", "points": front}],
+                            population=8, generations=4, seed=15)
+
+
 @pytest.fixture(scope="session")
 def report_build(tmp_path_factory):
     """One reduced ``reproduce`` build shared by the report tests (case 1, a 250 m road, the
@@ -62,10 +73,12 @@ def report_build(tmp_path_factory):
     from ridecomfort.cli import main
 
     out = tmp_path_factory.mktemp("report-build") / "report"
+    layouts = out.parent / "layouts.json"
+    layouts.write_text(small_layout_study())
     stdout = io.StringIO()
     with contextlib.redirect_stdout(stdout):
         code = main(["reproduce", "--out", str(out), "--cases", "case1", "--road-length", "250",
-                     "--no-progress"])
+                     "--no-progress", "--layouts", str(layouts)])
     assert code == 0, stdout.getvalue()
     return out, stdout.getvalue()
 

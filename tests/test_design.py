@@ -232,3 +232,40 @@ def test_the_memo_forgets_old_designs_but_not_those_asked_for():
     m = fresh.metrics(fresh.values(U2))
     np.testing.assert_allclose(F, fresh.objectives(m), rtol=1e-12)
     np.testing.assert_allclose(G, fresh.violations(m), rtol=1e-12)
+
+
+def test_a_design_the_engine_cannot_evaluate_is_infeasible_not_the_end_of_the_search():
+    """c_s = 0 leaves the quarter car's body mode undamped: its integration does not converge.
+    In a population that design is unusable (NaN metrics, an infinite objective and violation);
+    the others are evaluated as if it were not there."""
+    from ridecomfort.design.problem import DesignProblem
+    from ridecomfort.sweep.run import ChunkRunner
+    with pytest.raises(rc.RideComfortError, match="did not converge"):
+        rc.evaluate(load("quarter_car").model(c_s=0.0), 60 / 3.6, rc.Road.iso("A"))
+    spec = design.parse_optimize_spec(QUARTER.format(travel=0.012, generations=10).replace(
+        "c_s = { min = 300, max = 6000 }", "c_s = { min = 0, max = 6000 }"))
+    with ChunkRunner(1) as runner:
+        problem = DesignProblem(spec, runner)
+        x = np.array([[20000.0, 0.0], [20000.0, 1500.0]])
+        m = problem.metrics(x)
+        assert problem.unusable == 1 and np.all(np.isnan(m["body_vertical_wrms"][0]))
+        assert m["body_vertical_wrms"][1, 0, 0] == pytest.approx(
+            _metrics(20000.0, 1500.0)["body_vertical_wrms"], rel=1e-9)
+        assert problem.objectives(m)[0, 0] == np.inf and np.isfinite(problem.objectives(m)[1, 0])
+        assert problem.violations(m)[0, 0] == np.inf
+        with pytest.raises(rc.RideComfortError, match="did not converge"):
+            problem.metrics(x[:1])                 # nothing usable: the engine's own error
+
+
+def test_a_search_started_from_a_design_is_at_least_as_good_as_it():
+    """x0 (e.g. the optimum of a layout this one contains) replaces a member of the first
+    population: with one generation the result is no worse than it, and without x0 it is."""
+    full = design.optimize(_quarter(travel=0.012, generations=30))
+    x0 = [full.best["parameters"][n] for n in ("k_s", "c_s")]
+    one = design.parse_optimize_spec(QUARTER.format(travel=0.012, generations=1).replace(
+        "seed = 3", "seed = 4").replace("[variables]", "polish = false\n[variables]"))
+    cold = design.optimize(one)
+    warm = design.optimize(one, x0=x0)
+    a = full.best["metrics"]["body_vertical_wrms"]
+    assert warm.best["metrics"]["body_vertical_wrms"] <= a * (1 + 1e-12)
+    assert cold.best["metrics"]["body_vertical_wrms"] > a * (1 + 1e-4)    # x0 made the difference

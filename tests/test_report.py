@@ -195,8 +195,9 @@ def test_build_compares_every_printed_value_of_table_4_1(built, case1):
     refs = _Refs()
     refs.feed(text)
     # summary + 4 metric tables of Table 4.1 + axle positions + J forms + parameters + with
-    # gravity + figures without counterpart + metadata + Smith's layouts (Chapter 2)
-    assert refs.tables == 1 + 4 + 1 + 1 + 1 + 1 + 1 + 1 + 1
+    # gravity + figures without counterpart + metadata + Smith's layouts (Chapter 2) + the
+    # layout study without and with gravity
+    assert refs.tables == 1 + 4 + 1 + 1 + 1 + 1 + 1 + 1 + 1 + 2
     layouts = text[text.index('id="table-layouts"'):]
     layouts = layouts[:layouts.index("</table>")]
     for name in ("S1", "S2", "S3", "S4", "S5", "S6", "S7", "S8", "Ning"):
@@ -210,6 +211,35 @@ def test_build_compares_every_printed_value_of_table_4_1(built, case1):
     assert "mismatch" not in table41                          # case 1 agrees everywhere
     assert table41.count("<tr>") == 4 * (2 + 9)               # 2 header rows + 9 pairs each
     assert "108/108 agree" in text
+
+
+def test_the_layout_study_is_a_chapter_of_the_report(built, tmp_path, capsys):
+    """--layouts FILE: the study's tables (its numbers as layouts.json has them), its front
+    figure, its conclusions and its JSON in data/; a file that is not one is one line."""
+    import json
+
+    from ridecomfort.thesis import layout_study as study
+    text = (built / "index.html").read_text(encoding="utf-8")
+    data = json.loads((built / "data" / "layouts.json").read_text(encoding="utf-8"))
+    table = text[text.index('id="table-layouts-without-gravity"'):]
+    table = table[:table.index("</table>")]
+    for r in data["results"]:
+        if not r["gravity"]:
+            assert f"{r['objective']:.4f}" in table, r
+    assert "Beyond the thesis: the best layout at every inerter site" in text
+    assert "layouts_fronts" in text and (built / "figures" / "layouts_fronts.png").is_file()
+    notes = text[text.index('id="notes"'):]
+    assert "the parallel inerter (S3, the thesis&#x27;s)" in notes or "S3, the thesis" in notes
+    results, _ = study.results_from_json(json.dumps(data))
+    s1 = next(r for r in results if r.layout == "S1" and not r.gravity)
+    s3 = next(r for r in results if r.layout == "S3" and not r.gravity)
+    assert f"{100 * (1 - s3.objective / s1.objective):.1f} %" in notes
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"results": [{"site": 1}]}')
+    code = main(["reproduce", "--out", str(tmp_path / "r"), "--layouts", str(bad)])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and "is not the layouts.json" in err, err
+    assert not (tmp_path / "r").exists()
 
 
 def test_order_figures_tables_notes(built):

@@ -53,6 +53,11 @@ def register(sub) -> None:
     p.add_argument("--no-screenshot", action="store_true",
                    help="do not save DIR/screenshot.png even if a Chromium binary is found")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    p.add_argument("--layouts", metavar="FILE",
+                   help="layouts.json of 'ridecomfort study layouts': adds the chapter beyond "
+                        "the thesis on Smith's layouts S1-S8 and Ning's device at every inerter "
+                        "site (its tables, comfort-vs-travel fronts and conclusions); 'make "
+                        "reproduce' makes out/layouts/layouts.json and passes it")
     add_gravity_option(p)
     add_thesis_condition_options(p)
     p.set_defaults(func=run)
@@ -73,7 +78,8 @@ def run(args) -> int:
                             verification=not args.no_verification, fmt=args.fmt,
                             progress=False if args.no_progress else None,
                             screenshot=not args.no_screenshot, gravity=args.gravity,
-                            speed=speed, road_class=args.road_class.strip().upper())
+                            speed=speed, road_class=args.road_class.strip().upper(),
+                            layouts=args.layouts)
     check_options(options)                        # before anything is written
     check_out_dir(args.out, expected_files(options))
     # SIGTERM and Ctrl-C raise in the main thread (ridecomfort.cli.main): the build directory

@@ -24,7 +24,7 @@ __all__ = ["OptimizeSpec", "Constraint", "OptimizeResult", "DesignProblem", "loa
 
 
 def optimize(spec: OptimizeSpec, *, workers: int = 1, scheduler=None,
-             progress: bool = False) -> OptimizeResult:
+             progress: bool = False, x0=None) -> OptimizeResult:
     """Search the spec's design space; see :mod:`ridecomfort.design.search`.
 
     Parameters
@@ -37,6 +37,9 @@ def optimize(spec: OptimizeSpec, *, workers: int = 1, scheduler=None,
         A Dask distributed cluster's address (``"tcp://HOST:PORT"``) or client.
     progress : bool
         A tqdm progress bar of designs evaluated on stderr.
+    x0 : ndarray, optional
+        A design to start from [variables' units, in the spec's order] (one objective); the
+        result is then at least as good as it.
     """
     from tqdm import tqdm
 
@@ -51,4 +54,4 @@ def optimize(spec: OptimizeSpec, *, workers: int = 1, scheduler=None,
     with ChunkRunner(workers, scheduler) as runner, \
             tqdm(total=total, unit="design", file=sys.stderr, disable=not progress,
                  desc="optimize", dynamic_ncols=True) as bar:
-        return search(DesignProblem(spec, runner, bar))
+        return search(DesignProblem(spec, runner, bar), x0)

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import RideComfortError
 from ..sweep.run import ChunkRunner, task_base
 from ..sweep.spec import parameter_values
 from .spec import OptimizeSpec
@@ -41,6 +42,7 @@ class DesignProblem:
         self.dims = spec.sweep.dimensions
         self.base = task_base(spec.sweep)
         self.evaluations = 0
+        self.unusable = 0          # designs the engine could not evaluate (NaN metrics)
         self.units: dict = {}
 
     @property
@@ -89,7 +91,9 @@ class DesignProblem:
     # --------------------------------------------------------------------------- evaluation
     def metrics(self, x: np.ndarray) -> dict:
         """Every metric of designs ``x`` (n, n_var) [variables' units] in every condition:
-        {name: (n, n_speeds, n_roads)} [SI].
+        {name: (n, n_speeds, n_roads)} [SI]. A design the engine cannot evaluate (its
+        frequency integration does not converge) has NaN metrics, counted in ``unusable``: an
+        infinitely bad, infeasible design to the search.
 
         Parameters
         ----------
@@ -100,23 +104,48 @@ class DesignProblem:
         n = x.shape[0]
         points = {d.name: x[:, j] for j, d in enumerate(self.dims)}
         values = parameter_values(self.spec.sweep, points)
-        size = self.spec.sweep.chunk_size
+        bar = self.progress if self.progress is not None else _NoBar(n)
+        try:
+            out = self._run(values, n, self.spec.sweep.chunk_size, bar)
+        except RideComfortError as exc:
+            # a design the engine cannot evaluate (a mode so lightly damped that the frequency
+            # integration does not converge, at a corner of the bounds) must not end the
+            # search: each design alone, and the ones that fail are unusable (NaN metrics:
+            # infinitely bad, infeasible)
+            out, failed = None, []
+            for i in range(n):
+                try:
+                    one = self._run({k: v[i:i + 1] for k, v in values.items()}, 1, 1, _NoBar(1))
+                except RideComfortError:
+                    failed.append(i)
+                    continue
+                if out is None:
+                    out = {k: np.full((n,) + v.shape[1:], np.nan) for k, v in one.items()}
+                for k, v in one.items():
+                    out[k][i] = v[0]
+            if out is None:
+                raise exc from None
+            self.unusable += len(failed)
+        for name, _, expr in self.spec.objectives:       # expression objectives, per condition
+            if expr is not None:
+                out[name] = np.asarray(expr.evaluate({k: out[k] for k in expr.names}), float)
+        self.evaluations += n
+        return out
+
+    def _run(self, values: dict, n: int, size: int, bar) -> dict:
+        """The metrics of ``n`` designs' parameter ``values`` [SI], in chunks of ``size``."""
         tasks = ({**self.base, "start": s, "stop": min(s + size, n),
                   "values": {k: v[s:s + size] for k, v in values.items()}}
                  for s in range(0, n, size))
         out = None
-        bar = self.progress if self.progress is not None else _NoBar(n)
         for res in self.runner.run(tasks, bar):
             if out is None:
                 out = {k: np.empty((n,) + v.shape[1:]) for k, v in res["metrics"].items()}
                 self.units = res["units"]
             for k, v in res["metrics"].items():
                 out[k][res["start"]:res["stop"]] = v
-        for name, _, expr in self.spec.objectives:       # expression objectives, per condition
-            if expr is not None:
-                out[name] = np.asarray(expr.evaluate({k: out[k] for k in expr.names}), float)
-        self.evaluations += n
         return out
+
 
     def combined(self, metrics: dict, name: str, sense: str) -> np.ndarray:
         """A metric over the conditions as the spec combines it (worst or weighted) [SI], (n,).
@@ -145,7 +174,7 @@ class DesignProblem:
         """
         cols = [self.combined(metrics, m, s) * (1.0 if s == "min" else -1.0)
                 for m, s, _ in self.spec.objectives]
-        return np.stack(cols, axis=1)
+        return np.nan_to_num(np.stack(cols, axis=1), nan=np.inf)     # unusable: worst
 
     def violations(self, metrics: dict) -> np.ndarray:
         """(n, n_constraints) normalised violations, <= 0 where a constraint holds [-].
@@ -163,7 +192,8 @@ class DesignProblem:
             if np.isfinite(c.lo):
                 cols.append(((c.lo - v) / (abs(c.lo) or 1.0)).max(axis=1))
         n = next(iter(metrics.values())).shape[0]
-        return np.stack(cols, axis=1) if cols else np.zeros((n, 0))
+        out = np.stack(cols, axis=1) if cols else np.zeros((n, 0))
+        return np.nan_to_num(out, nan=np.inf)                          # unusable: infeasible
 
     def design(self, x, metrics: dict, i: int) -> dict:
         """Design ``i`` as plain data: its parameters [SI], each metric combined over the

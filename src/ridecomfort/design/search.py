@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import math
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -88,20 +88,30 @@ class _Memo:
         return F, G
 
 
-def search(problem: DesignProblem) -> OptimizeResult:
+def search(problem: DesignProblem, x0=None) -> OptimizeResult:
     """Run the spec's search: differential evolution for one objective, NSGA-II for several.
 
     Parameters
     ----------
     problem : DesignProblem
         The problem (spec, where chunks run, progress).
+    x0 : ndarray, optional
+        A design to start from [variables' units] (one objective: it replaces a member of the
+        first population, so the result is at least as good as it); e.g. the optimum of a
+        simpler layout that this one contains.
     """
-    if len(problem.spec.objectives) == 1:
-        return _single(problem)
-    return _multi(problem)
+    if x0 is not None and len(problem.spec.objectives) > 1:
+        raise ValueError("x0 applies to a single-objective search")
+    result = (_single(problem, x0) if len(problem.spec.objectives) == 1
+              else _multi(problem))
+    if problem.unusable:
+        result = replace(result, message=result.message + (
+            f"; {problem.unusable} designs could not be evaluated (the frequency integration "
+            "did not converge: a lightly damped mode) and counted as infeasible"))
+    return result
 
 
-def _single(problem: DesignProblem) -> OptimizeResult:
+def _single(problem: DesignProblem, x0=None) -> OptimizeResult:
     from scipy.optimize import NonlinearConstraint, differential_evolution
 
     spec, n = problem.spec, problem.n_var
@@ -125,7 +135,9 @@ def _single(problem: DesignProblem) -> OptimizeResult:
             objective, [(0.0, 1.0)] * n, popsize=max(1, math.ceil(spec.population / n)),
             maxiter=spec.generations, seed=spec.seed, vectorized=True, updating="deferred",
             constraints=constraints, polish=False,
-            init="sobol" if n > 1 else "latinhypercube", tol=1e-6, atol=0.0)
+            init="sobol" if n > 1 else "latinhypercube", tol=1e-6, atol=0.0,
+            x0=None if x0 is None else np.clip(problem.unit(np.asarray(x0, float)[None])[0],
+                                               0.0, 1.0))
         u = _polish(memo, np.asarray(res.x, dtype=float)) if spec.polish else res.x
     x = problem.values(u)
     metrics = problem.metrics(x)

@@ -24,11 +24,12 @@ from ..errors import ParameterError, RideComfortError
 from ..frequency import DEFAULT_TOL, check_speed_range
 from ..inputs import parse_toml, read_text_capped
 from ..iso8608 import Road
-from ..parameters import suggest, validate_value
+from ..parameters import ParameterSpec, suggest, validate_value
 from ..suspension import cab_suspension, seat_suspension
 from ..vehicles import DEFAULT_VEHICLE, Vehicle, VehicleFileError, load
 from ..vehicles.reader import parse_description
-from ..vehicles.tractor_semitrailer import SPECS, default_parameters, tractor_semitrailer
+from ..vehicles.tractor_semitrailer import (SPECS, default_parameters, tractor_semitrailer,
+                                              with_added)
 
 __all__ = ["DESIGNS", "DERIVED", "DEFAULT_CHUNK", "MAX_CHUNK", "MAX_DIMENSION_VALUES",
            "SweptVehicle", "VehicleRef", "vehicle_for", "Dimension", "SweepSpec", "load_spec",
@@ -50,7 +51,7 @@ _PAIRS = {"cab": ("cab_natural_frequency", "cab_damping_ratio"),
 _SITE_MASS = {"cab": "m_c", "seat": "m_s"}
 _TOP_KEYS = ("design", "speeds_kmh", "road_classes", "road_waviness", "road_breaks", "samples",
              "seed", "axle_positions", "tol", "chunk_size", "parameters", "fixed", "title",
-             "gravity", "vehicle", "networks")
+             "gravity", "vehicle", "networks", "added_parameters")
 _GRID_KEYS = ("start", "stop", "step", "num", "log")
 _BOUND_KEYS = ("min", "max", "log")
 
@@ -103,11 +104,15 @@ class VehicleRef:
     networks : tuple of (str, str)
         Elements or tyres made networks (the spec's ``[networks]`` table: element name and
         network text, values [N/m, N s/m, kg] or parameter names, which a sweep may vary).
+    added : tuple of ParameterSpec
+        Parameters the vehicle does not have, for its networks to name (the spec's
+        ``[added_parameters]`` table, e.g. Smith's S5-S8 centring springs).
     """
 
     name: str = DEFAULT_VEHICLE
     text: str | None = None
     networks: tuple = ()
+    added: tuple = ()
 
     @property
     def is_builtin_truck(self) -> bool:
@@ -134,30 +139,78 @@ def vehicle_for(spec) -> SweptVehicle:
     ref = spec.vehicle if isinstance(spec, SweepSpec) else spec
     if ref is None or ref.is_builtin_truck:
         networks = dict(ref.networks) if ref is not None else {}
-        return SweptVehicle(SPECS, default_parameters,
+        added = {a.name: a for a in ref.added} if ref is not None else {}
+        return SweptVehicle({**SPECS, **added},
+                            partial(_truck_parameters, ref.added) if added
+                            else default_parameters,
                             partial(tractor_semitrailer, networks=networks) if networks
                             else tractor_semitrailer)
-    return SweptVehicle(_described(ref.name, ref.text, ref.networks).specs,
-                        partial(_described_parameters, ref.name, ref.text, ref.networks),
-                        partial(_described_model, ref.name, ref.text, ref.networks))
+    key = (ref.name, ref.text, ref.networks, ref.added)
+    return SweptVehicle(_described(*key).specs, partial(_described_parameters, *key),
+                        partial(_described_model, *key))
+
+
+def _truck_parameters(added: tuple, **overrides):
+    """The truck's parameters with ``added`` (ParameterSpec) ones, validated overrides [SI]."""
+    return with_added(default_parameters(), {a.name: a for a in added}).with_values(**overrides)
 
 
 @lru_cache(maxsize=8)
-def _described(name: str, text: str | None, networks: tuple = ()) -> Vehicle:
+def _described(name: str, text: str | None, networks: tuple = (), added: tuple = ()) -> Vehicle:
     """The built-in vehicle ``name``, or the one described by ``text`` (read from ``name``),
-    with ``networks`` ((element, text) pairs) applied."""
+    with the ``added`` parameters (ParameterSpec) and ``networks`` ((element, text) pairs)."""
     vehicle = load(name) if text is None else Vehicle(parse_description(text, name))
+    if added:
+        vehicle = vehicle.with_parameters({a.name: a for a in added})
     return vehicle.with_networks(dict(networks)) if networks else vehicle
 
 
-def _described_parameters(name: str, text: str | None, networks: tuple, **overrides):
-    return _described(name, text, networks).parameters(**overrides)
+def _described_parameters(name: str, text: str | None, networks: tuple, added: tuple,
+                          **overrides):
+    return _described(name, text, networks, added).parameters(**overrides)
 
 
-def _described_model(name: str, text: str | None, networks: tuple, params,
+def _described_model(name: str, text: str | None, networks: tuple, added: tuple, params,
                      axle_positions="thesis", gravity: float = 0.0):
     # axle_positions: the truck's only, refused for another vehicle when the spec is read
-    return _described(name, text, networks).model(params, gravity=gravity)
+    return _described(name, text, networks, added).model(params, gravity=gravity)
+
+
+#: SI unit of each kind an added parameter may have (the values of a network's elements).
+_ADDED_KINDS = {"stiffness": "N/m", "damping": "N s/m", "inertance": "kg"}
+
+
+def _added(value) -> tuple:
+    """The spec's ``[added_parameters]`` table as ParameterSpecs: NAME = { value = ..., kind =
+    "stiffness" | "damping" | "inertance", description = "..." (optional) }."""
+    if value is None:
+        return ()
+    example = 'k1_sz = { value = 15000, kind = "stiffness", description = "centring spring" }'
+    if not isinstance(value, dict):
+        raise RideComfortError(f"[added_parameters] must be a table of NAME = {{ value, kind }}, "
+                               f"e.g. {example}")
+    out = []
+    for name, entry in value.items():
+        if not (isinstance(entry, dict) and {"value", "kind"} <= set(entry)
+                and set(entry) <= {"value", "kind", "description"}):
+            raise RideComfortError(f"[added_parameters] {name}: give {{ value = ..., kind = ... }}"
+                                   f" (and description = \"...\"), e.g. {example}")
+        if not name.isidentifier():
+            raise RideComfortError(f"[added_parameters] {name!r} is not a name (letters, digits "
+                                   "and _, not starting with a digit)")
+        kind = entry["kind"]
+        if kind not in _ADDED_KINDS:
+            raise RideComfortError(f"[added_parameters] {name}: kind must be one of "
+                                   f"{', '.join(_ADDED_KINDS)}, got {kind!r}"
+                                   f"{suggest(str(kind), _ADDED_KINDS)}")
+        if isinstance(entry["value"], bool) or not isinstance(entry["value"], (int, float)):
+            raise RideComfortError(f"[added_parameters] {name}: value must be a number "
+                                   f"[{_ADDED_KINDS[kind]}], got {entry['value']!r}")
+        spec = ParameterSpec(name, float(entry["value"]), _ADDED_KINDS[kind], kind,
+                             str(entry.get("description", f"added {kind}")))
+        validate_value(spec, spec.default)
+        out.append(spec)
+    return tuple(out)
 
 
 def _networks(value) -> tuple:
@@ -349,11 +402,11 @@ def spec_from_table(table: dict, text: str, source: str = "<spec>") -> SweepSpec
     if not isinstance(fixed, dict):
         raise RideComfortError("[fixed] must be a table of NAME = value")
     vehicle = _vehicle_ref(table.get("vehicle"), source)
-    networks = _networks(table.get("networks"))
-    if networks:
+    networks, added = _networks(table.get("networks")), _added(table.get("added_parameters"))
+    if networks or added:
         from dataclasses import replace as _replace
-        vehicle = _replace(vehicle, networks=networks)
-        _described(vehicle.name, vehicle.text, networks)       # checked now: one line
+        vehicle = _replace(vehicle, networks=networks, added=added)
+        _described(vehicle.name, vehicle.text, networks, added)    # checked now: one line
     specs = vehicle_for(vehicle).specs
     dims = tuple(_dimension(name, entry, design, specs) for name, entry in params.items())
     fixed = {name: _fixed_value(name, value, specs) for name, value in fixed.items()}

@@ -153,6 +153,30 @@ class Vehicle:
         """The body coordinates (a model adds its network elements' internal nodes)."""
         return self.description.dofs
 
+    def with_parameters(self, specs: Mapping[str, ParameterSpec]) -> "Vehicle":
+        """The same vehicle with more independent parameters, e.g. the centring springs a
+        network element needs that the description does not have (:meth:`with_networks` may
+        then name them).
+
+        Parameters
+        ----------
+        specs : Mapping of str to ParameterSpec
+            Name to its spec (default value [SI], unit, kind, description); a name the vehicle
+            already has is refused.
+        """
+        from dataclasses import replace as _replace
+
+        from ..errors import RideComfortError
+        from .description import ParameterEntry
+        d = self.description
+        taken = sorted(set(specs) & set(d.parameters))
+        if taken:
+            raise RideComfortError(f"vehicle {self.name} already has a parameter {taken[0]!r}; "
+                                   "an added parameter needs a new name")
+        added = {n: ParameterEntry(n, float(validate_value(sp, sp.default)), None, sp.unit,
+                                   sp.kind, sp.description) for n, sp in specs.items()}
+        return Vehicle(_replace(d, parameters={**d.parameters, **added}))
+
     def with_networks(self, networks: Mapping[str, object]) -> "Vehicle":
         """The same vehicle with some elements or tyres replaced by networks.
 

@@ -18,10 +18,11 @@ from functools import partial
 from typing import Mapping
 
 from ..model import LinearModel, with_inputs
+from ..errors import ParameterError
 from ..parameters import ParameterSet
 from .catalog import load
 
-__all__ = ["DOFS", "THESIS_AXLE_POSITIONS", "SPECS", "default_parameters",
+__all__ = ["DOFS", "THESIS_AXLE_POSITIONS", "SPECS", "default_parameters", "with_added",
            "geometric_axle_positions", "tractor_semitrailer", "gravity_load", "with_gravity",
            "vehicle"]
 
@@ -37,6 +38,24 @@ DOFS = vehicle().dofs
 THESIS_AXLE_POSITIONS = (0.0, 3.8, 9.59, 10.9, 12.21)
 
 SPECS = vehicle().specs
+
+
+def with_added(params: ParameterSet, specs) -> ParameterSet:
+    """``params`` with the parameters ``specs`` (name to :class:`ParameterSpec`) added at their
+    defaults, for a network to name (e.g. Smith's S5-S8 centring springs at the seat).
+
+    Parameters
+    ----------
+    params : ParameterSet
+        The truck's parameters (:func:`default_parameters`).
+    specs : Mapping of str to ParameterSpec
+        The added parameters; a name the truck has is refused.
+    """
+    taken = sorted(set(specs) & set(SPECS))
+    if taken:
+        raise ParameterError(f"the truck already has a parameter {taken[0]!r}; an added "
+                             "parameter needs a new name")
+    return ParameterSet({**params.specs, **specs}, params.changed())
 
 
 def default_parameters(**overrides) -> ParameterSet:
@@ -75,7 +94,9 @@ def tractor_semitrailer(params: ParameterSet | None = None, *, axle_positions="t
     Parameters
     ----------
     params : ParameterSet, optional
-        Parameter values; defaults to :func:`default_parameters`.
+        Parameter values; defaults to :func:`default_parameters`. Parameters the truck does not
+        have (a set made with more specs, :func:`with_added`) are added to it, for networks to
+        name.
     axle_positions : "thesis", "geometric" or sequence of 5 floats
         Road input positions behind the tractor front axle [m]. ``"thesis"`` uses the code's
         ``wl`` = (0, 3.8, 9.59, 10.9, 12.21), on which the published tables rest; ``"geometric"``
@@ -111,7 +132,11 @@ def tractor_semitrailer(params: ParameterSet | None = None, *, axle_positions="t
         if len(positions) != 5:
             raise ValueError("axle_positions needs 5 values [m behind the front axle]")
     networks = dict(networks or {})
-    model = (vehicle().with_networks(networks) if networks else vehicle()).model(p)
+    truck = vehicle()
+    added = {n: sp for n, sp in p.specs.items() if n not in SPECS}   # e.g. a layout's springs
+    if added:
+        truck = truck.with_parameters(added)
+    model = (truck.with_networks(networks) if networks else truck).model(p)
     if not (isinstance(axle_positions, str) and axle_positions == "thesis"):
         model = with_inputs(model, positions)
     model = replace(model, name="tractor-semitrailer 14-DOF",

@@ -34,6 +34,7 @@ from typing import Callable
 from ... import __version__, iso8608
 from ...errors import RideComfortError
 from ...frequency import check_speed_range
+from ...inputs import read_text_capped
 from ...iso8608 import Road
 from ...outputs import write_atomic
 from ...timedomain import DEFAULT_FS
@@ -46,6 +47,7 @@ from .data import (CAB_RESPONSES, CASE_FIGURES, DEFAULT_ROAD_LENGTH, MAX_FS, MAX
                    pair_spectra, parameters_sha256)
 from .figures import (GRAVITY_SPEEDS_KMH, _Figures, _case_figures, _chapter2, _methodology,
                       _profile_figures, _vehicle_figure, _verification_figures, gravity_section)
+from .layouts import SECTION as LAYOUT_SECTION, layout_section
 from .prose import _time_domain_note, notes_text, verification_summary
 from .render import render_html, render_markdown
 from .runs import (VERIFICATION_LENGTH, VERIFICATION_OUTPUTS, VERIFICATION_SEED,
@@ -109,6 +111,10 @@ class ReportOptions:
     road_class : str
         ISO 8608 class of the cases' road, ``"A"`` ... ``"H"`` (default the thesis's A). The
         published tables are for 90 km/h on class A; elsewhere the report says so.
+    layouts : str or None
+        ``layouts.json`` of ``ridecomfort study layouts`` (its path): the chapter beyond the
+        thesis on Smith's layouts at every inerter site; None leaves it out, saying how to make
+        it.
     """
 
     cases: tuple = tuple(CASES)
@@ -123,6 +129,7 @@ class ReportOptions:
     gravity: float = 0.0
     speed: float = THESIS_SPEED
     road_class: str = THESIS_ROAD_CLASS
+    layouts: str | None = None
 
     @property
     def at_thesis_condition(self) -> bool:
@@ -183,6 +190,13 @@ def check_options(options: ReportOptions) -> None:
         raise RideComfortError(f"unknown or no case(s) {', '.join(unknown)}; use {', '.join(CASES)}")
     if options.fmt not in ("html", "md"):
         raise RideComfortError(f"format must be 'html' or 'md', got {options.fmt!r}")
+    if options.layouts is not None:
+        from ..layout_study import results_from_json
+        try:
+            results_from_json(read_text_capped(options.layouts, "layout study"))
+        except (KeyError, TypeError, ValueError) as exc:
+            raise RideComfortError(f"{options.layouts} is not the layouts.json of 'ridecomfort "
+                                   f"study layouts' ({type(exc).__name__}: {exc})") from None
     check_speed_range(options.speed)           # 0.18-500 km/h, before anything is computed
     iso8608.road_class(options.road_class)
     if options.time_domain:
@@ -277,7 +291,8 @@ def expected_files(options: ReportOptions) -> list[str]:
         What the build computes.
     """
     files = ["report.md"] + (["index.html"] if options.fmt == "html" else [])
-    return files + [f"data/{c}{kind}.csv" for c in options.cases for kind in ("_grid", "_vs_thesis")]
+    files += [f"data/{c}{kind}.csv" for c in options.cases for kind in ("_grid", "_vs_thesis")]
+    return files + (["data/layouts.json"] if options.layouts is not None else [])
 
 
 @dataclass(frozen=True)
@@ -408,12 +423,24 @@ def _build_into(out: Path, options: ReportOptions, t0: float) -> _Content:
                                     "so they are not shown."))
         gravity_table, gravity_text = progress.step("with gravity", gravity_section, figs,
                                                     options.cases)
+        if options.layouts is not None:
+            layouts_json = read_text_capped(options.layouts, "layout study")
+            write_atomic(data_dir / "layouts.json", layouts_json)
+            layout_tables, layout_text = layout_section(figs, layouts_json)
+        else:
+            layout_tables, layout_text = [], (
+                "Not in this run. 'ridecomfort study layouts --workers 2 --out out/layouts' "
+                "optimises Smith's S1-S8 and Ning's device at each of the five inerter sites "
+                "(90 optimisations, minutes); 'ridecomfort reproduce --layouts "
+                "out/layouts/layouts.json' then adds its tables, fronts and conclusions here "
+                "('make reproduce' does both).")
         axles = progress.step("axle positions both ways", axle_position_table, THESIS_SPEED, road)
         jform = j_form_table(list(results.values()))
         entries = sorted(figs.entries, key=lambda e: e.stem)   # thesis figure order
         tables = report_tables(comparisons, axles, jform)
         tables.append(layout_table)
         tables.append(gravity_table)
+        tables.extend(layout_tables)
         tables.append(figures_without_counterpart_table(entries, omitted))
         notes = notes_text(options, _time_domain_note(td_ok, options), verification_note, jform,
                            comparisons["case4"][1] if "case4" in comparisons else None)
@@ -421,6 +448,7 @@ def _build_into(out: Path, options: ReportOptions, t0: float) -> _Content:
             notes.insert(4, ("Case 4: the best pair of each direction",
                              case4_best_text(results["case4"])))
         notes.append(("With gravity: which conclusions hold", gravity_text))
+        notes.append((LAYOUT_SECTION, layout_text))
         if omitted:
             notes.append(("Left out of this run", "; ".join(f"{o.what}: {o.why}"
                                                             for o in omitted) + "."))
