@@ -61,7 +61,7 @@ def _tables(results, meta) -> list:
     return tables
 
 
-def _front_figure(fronts):
+def _front_figure(fronts, limits: dict):
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(7.5, 4.8))
     for front in fronts:
@@ -69,6 +69,10 @@ def _front_figure(fronts):
         if pts.size:
             ax.plot(1000 * pts[:, 1], pts[:, 0], "o-", ms=3,
                     label=f"{front['layout']} at the {front['site']}")
+    for site in dict.fromkeys(f["site"] for f in fronts):
+        if site in limits:
+            ax.axvline(1000 * limits[site], color="0.4", ls="--", lw=1,
+                       label=f"travel limit at the {site}")
     ax.set_xlabel("site RMS deflection, worst condition [mm]")
     ax.set_ylabel("seat a_w (seat_combined_wrms), worst condition [m/s$^2$]")
     ax.legend()
@@ -168,5 +172,6 @@ def layout_section(figs, text: str) -> tuple[list, str]:
                  "The non-dominated designs (NSGA-II) of seat a_w against the site's RMS "
                  "deflection, both at their worst over the study's conditions, without gravity, "
                  "for the two site x layout pairs furthest below S1 and S1 at the same site. Not "
-                 "a thesis figure.", SECTION, _front_figure(fronts))
+                 "a thesis figure.", SECTION,
+                 _front_figure(fronts, {r.site: r.limit for r in results if not r.gravity}))
     return _tables(results, meta), conclusions(results, meta)
