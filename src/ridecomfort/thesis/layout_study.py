@@ -20,7 +20,9 @@ The travel constraint: the site's RMS deflection may not exceed the thesis's pas
 (its Table 3 values, no inerter) at its own worst condition, 90 km/h on class B. A mechanism is
 sized for the travel the passive suspension uses, so a layout may not buy comfort with travel.
 The truck's outputs have a deflection for the seat's two elements and one for the cab
-(``cab_deflection_rms``, the cab front's vertical), which bounds all three cab sites.
+(``cab_deflection_rms``: the cab's centre of gravity against the chassis point under it,
+vertical; the thesis's cab travel), which bounds all three cab sites; the fore-aft bushing's
+own travel is not among them.
 
 Bounds (stated in :data:`BOUNDS`): the main spring 1/4-4x the thesis's, the damper 1/10-4x, the
 inertances 0 to ~3x the thesis's largest (seat 100 kg, cab 1000 kg), the centring springs of

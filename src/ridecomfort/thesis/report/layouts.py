@@ -52,7 +52,10 @@ def _tables(results, meta) -> list:
                   f"(population {meta['population']}, {meta['generations']} generations, seed "
                   f"{meta['seed']}, SLSQP polish) finds for the layout at that site, the other "
                   "elements as in the thesis, with the site's RMS travel at most the thesis "
-                  "suspension's at its worst condition; in brackets the change from S1, the "
+                  "suspension's at its worst condition (the seat's: its element's deflection; "
+                  "the cab's three sites: cab_deflection_rms, the cab's centre of gravity "
+                  "against the chassis, the only cab travel among the truck's outputs); in "
+                  "brackets the change from S1, the "
                   "conventional spring and damper optimised the same way. Highlighted: no "
                   "feasible design found."
                   + (f" The thesis's own suspension (no inerter): {a0:.4f} m/s^2." if a0 else "")
