@@ -15,7 +15,7 @@ import pytest
 
 import ridecomfort as rc
 from ridecomfort import frequency, iso2631, networks
-from ridecomfort.errors import RideComfortError, UnstableModelError
+from ridecomfort.errors import RideComfortError
 from ridecomfort.spectra import road_phasors
 from ridecomfort.vehicles import load
 

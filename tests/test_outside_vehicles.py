@@ -13,7 +13,6 @@ import numpy as np
 import pytest
 
 from ridecomfort import frequency, iso8608, timedomain, verification
-from ridecomfort.errors import RideComfortError
 from ridecomfort.vehicles import catalog
 from ridecomfort.vehicles.builder import Vehicle
 from ridecomfort.vehicles.reader import parse_description

@@ -150,10 +150,13 @@ def panel_edges(lo: float, hi: float, breaks, panels_per_decade: float, max_widt
 @lru_cache(maxsize=64)
 def panel_grid(bands: tuple, panels_per_decade: float, max_width: float) -> PanelGrid:
     """The grid covering ``bands`` = ((name, lo, hi), ...) [Hz] with the given panel density."""
-    lo = min(b[1] for b in bands)
-    hi = max(b[2] for b in bands)
-    breaks = sorted({v for b in bands for v in b[1:]})
-    return _grid_on(panel_edges(lo, hi, breaks, panels_per_decade, max_width), tuple(bands))
+    return _grid_on(panel_edges(*_span(bands), panels_per_decade, max_width), tuple(bands))
+
+
+def _span(bands) -> tuple:
+    """(lo, hi, breaks) [Hz] of ``bands``: the whole range and every band limit."""
+    return (min(b[1] for b in bands), max(b[2] for b in bands),
+            sorted({v for b in bands for v in b[1:]}))
 
 
 def _grid_on(edges: np.ndarray, bands: tuple) -> PanelGrid:
@@ -220,7 +223,4 @@ def refined_node_count(bands: tuple, panels_per_decade: float, max_width: float,
     level : int
         Refinement level, 0 = coarsest.
     """
-    lo = min(b[1] for b in bands)
-    hi = max(b[2] for b in bands)
-    breaks = sorted({v for b in bands for v in b[1:]})
-    return NODES.size * panel_count(lo, hi, breaks, panels_per_decade, max_width) * 2 ** int(level)
+    return NODES.size * panel_count(*_span(bands), panels_per_decade, max_width) * 2 ** int(level)

@@ -180,7 +180,6 @@ def first_order_system(model, mats, kinds: np.ndarray, Cq: np.ndarray, Cu: np.nd
     if np.any(Cq_b[:, :, vel]):
         raise UnstableModelError(f"{model.name}: an output reads the position of a network "
                                  "node without a spring, which is not a state")
-    massive = np.concatenate([two, vel])
     # basis of the second-order positions, with the free motions removed
     T = np.broadcast_to(np.eye(two.size), (b, two.size, two.size))
     if phi is not None and phi.shape[-1]:

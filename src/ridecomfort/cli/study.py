@@ -125,15 +125,9 @@ def _run_layouts(args) -> int:
             sites=sites, layouts=layouts, population=args.population,
             generations=args.generations, seed=args.seed, workers=args.workers,
             progress=lambda done: bar.update(done - bar.n))
-        fronts = []
-        pairs = study.promising(results)
-        for site in dict.fromkeys(site for site, _ in pairs):      # each with S1 at its site
-            for layout in ["S1"] + [lay for s_, lay in pairs if s_ == site]:
-                bar.set_description(f"front {site} {layout}")
-                fronts.append({"site": site, "layout": layout, "points": study.comfort_travel_front(
-                    site, layout, seed=args.seed)})
-    tables = "".join(f"### {'with' if g else 'without'} gravity\n\n" + study.study_table(results, g)
-                     + "\n" for g in (False, True))
+        bar.set_description("comfort-vs-travel fronts")
+        fronts = study.study_fronts(results, seed=args.seed)
+    tables = study.study_markdown(results)
     text = study.study_json(results, fronts, population=args.population,
                             generations=args.generations, seed=args.seed)
     write_files_atomic({out / "layouts.json": text,

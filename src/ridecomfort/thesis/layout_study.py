@@ -43,7 +43,7 @@ from ..vehicles.tractor_semitrailer import SPECS
 
 __all__ = ["SITES", "LAYOUTS", "BOUNDS", "SPEEDS_KMH", "ROAD_CLASSES", "OBJECTIVE",
            "LayoutResult", "site_spec_text", "travel_limits", "run_layout_study",
-           "study_table", "front_spec_text", "optimise_site", "network_text", "results_json", "results_csv", "baseline",
+           "study_table", "table_rows", "study_markdown", "study_fronts", "front_spec_text", "optimise_site", "network_text", "results_json", "results_csv", "baseline",
            "promising", "comfort_travel_front", "study_json", "CONTAINS", "ORDER",
            "optimise_site_layouts",
            "results_from_json"]
@@ -71,7 +71,7 @@ SPEEDS_KMH = (60.0, 90.0)
 ROAD_CLASSES = ("A", "B")
 #: What is minimised: the seat's vector sum of weighted accelerations [m/s^2].
 OBJECTIVE = "seat_combined_wrms"
-_UNITS = {"k": "stiffness", "k1": "stiffness", "k2": "stiffness", "k3": "stiffness",
+_KINDS = {"k": "stiffness", "k1": "stiffness", "k2": "stiffness", "k3": "stiffness",
           "c": "damping", "c2": "damping", "b": "inertance", "b2": "inertance"}
 
 
@@ -210,7 +210,7 @@ def site_spec_text(site: str, layout: str, limit: float, *, gravity: bool = Fals
     for x in LAYOUTS[layout]:
         lo, hi, _ = _bounds(site, x, layout)
         lines.append(f'{names[x]} = {{ value = {float(np.sqrt(lo * hi))!r}, kind = '
-                     f'"{_UNITS[x]}", description = "{layout} {x} at the {site}" }}')
+                     f'"{_KINDS[x]}", description = "{layout} {x} at the {site}" }}')
     lines += ["[networks]", f'"{site}" = "{network_text(site, layout)}"', "[variables]"]
     for x, name in names.items():
         lo, hi, log = _bounds(site, x, layout)
@@ -508,9 +508,11 @@ def results_from_json(text: str) -> tuple:
     return [LayoutResult(**r) for r in data["results"]], data["meta"]
 
 
-def study_table(results: list, gravity: bool = False) -> str:
-    """A Markdown table: per site, the best seat a_w [m/s^2] of each layout and its change from
-    S1 (the conventional spring and damper, optimised the same way).
+def table_rows(results: list, gravity: bool = False) -> tuple:
+    """(layouts, rows) of the study's table for one gravity setting: per site ``(site, travel
+    limit [m], cells, best layout or None)``, a cell per layout ``(text, feasible)`` with the
+    seat a_w [m/s^2] and its change from S1 (the conventional spring and damper optimised the
+    same way), or None where the layout was not run.
 
     Parameters
     ----------
@@ -519,24 +521,70 @@ def study_table(results: list, gravity: bool = False) -> str:
     gravity : bool
         Which half of the results.
     """
-    rows = [r for r in results if r.gravity == gravity]
-    layouts = list(dict.fromkeys(r.layout for r in rows))
-    lines = ["| site | travel limit [mm] | " + " | ".join(layouts) + " | best |",
-             "|---|---:|" + "---:|" * len(layouts) + "---|"]
-    for site in dict.fromkeys(r.site for r in rows):
-        by = {r.layout: r for r in rows if r.site == site}
-        ref = by.get("S1")
+    rows_of = [r for r in results if r.gravity == gravity]
+    layouts = [lay for lay in LAYOUTS if any(r.layout == lay for r in rows_of)]
+    rows = []
+    for site in [s for s in SITES if any(r.site == s for r in rows_of)]:
+        by = {r.layout: r for r in rows_of if r.site == site}
+        s1 = by.get("S1")
         cells = []
         for lay in layouts:
             r = by.get(lay)
-            if r is None:
-                cells.append("")
-                continue
-            mark = "" if r.feasible else " (infeasible)"
-            change = f" ({100 * (r.objective / ref.objective - 1):+.1f} %)" if ref and lay != "S1" else ""
-            cells.append(f"{r.objective:.4f}{change}{mark}")
+            change = (f" ({100 * (r.objective / s1.objective - 1):+.1f} %)"
+                      if r is not None and s1 is not None and lay != "S1" else "")
+            cells.append(None if r is None else (f"{r.objective:.4f}{change}", r.feasible))
         best = min((r for r in by.values() if r.feasible), key=lambda r: r.objective,
                    default=None)
-        lines.append(f"| {site} | {1000 * next(iter(by.values())).limit:.2f} | "
-                     + " | ".join(cells) + f" | {best.layout if best else '-'} |")
+        rows.append((site, next(iter(by.values())).limit, cells,
+                     None if best is None else best.layout))
+    return layouts, rows
+
+
+def study_table(results: list, gravity: bool = False) -> str:
+    """The study's table (:func:`table_rows`) in Markdown, seat a_w [m/s^2].
+
+    Parameters
+    ----------
+    results : list of LayoutResult
+        From :func:`run_layout_study`.
+    gravity : bool
+        Which half of the results.
+    """
+    layouts, rows = table_rows(results, gravity)
+    lines = ["| site | travel limit [mm] | " + " | ".join(layouts) + " | best |",
+             "|---|---:|" + "---:|" * len(layouts) + "---|"]
+    for site, limit, cells, best in rows:
+        text = ["" if c is None else c[0] + ("" if c[1] else " (infeasible)") for c in cells]
+        lines.append(f"| {site} | {1000 * limit:.2f} | " + " | ".join(text)
+                     + f" | {best or '-'} |")
     return "\n".join(lines) + "\n"
+
+
+def study_markdown(results: list) -> str:
+    """layouts.md: the study's table without and with gravity (:func:`study_table`).
+
+    Parameters
+    ----------
+    results : list of LayoutResult
+        From :func:`run_layout_study`.
+    """
+    return "".join(f"### {'with' if g else 'without'} gravity\n\n" + study_table(results, g)
+                   + "\n" for g in (False, True) if any(r.gravity == g for r in results))
+
+
+def study_fronts(results: list, *, seed: int = 15) -> list:
+    """The comfort-vs-travel fronts the study reports: the two :func:`promising` pairs and S1
+    at each of their sites, as ``{"site", "layout", "points"}`` (:func:`comfort_travel_front`).
+
+    Parameters
+    ----------
+    results : list of LayoutResult
+        From :func:`run_layout_study`.
+    seed : int
+        The searches' seed.
+    """
+    pairs = promising(results)
+    return [{"site": site, "layout": layout,
+             "points": comfort_travel_front(site, layout, seed=seed)}
+            for site in dict.fromkeys(site for site, _ in pairs)
+            for layout in ["S1"] + [lay for s_, lay in pairs if s_ == site]]

@@ -94,6 +94,15 @@ class _Reader:
         place = f"[{where}]" + (f" {key}" if key else "")
         raise VehicleFileError(f"vehicle file {self.source}: {place}: {message}")
 
+    def entries(self, table: dict, section: str):
+        """(name, entry, where) of each sub-table of ``[section]``; an entry that is not a table
+        is an error naming it."""
+        for name, entry in table.items():
+            where = f"{section}.{name}"
+            if not isinstance(entry, dict):
+                self.fail(where, "", "must be a table")
+            yield name, entry, where
+
     def keys(self, table: dict, allowed, where: str) -> None:
         for key in table:
             if key not in allowed:
@@ -249,10 +258,7 @@ def _pair(r: _Reader, value, where: str, key: str, known) -> tuple:
 
 def _bodies(r: _Reader, table: dict, known) -> dict:
     bodies: dict = {}
-    for name, entry in table.items():
-        where = f"bodies.{name}"
-        if not isinstance(entry, dict):
-            r.fail(where, "", "must be a table")
+    for name, entry, where in r.entries(table, "bodies"):
         if "." in name or name in ("road", "ground"):
             r.fail(where, "", f"{name!r} cannot be a body name")
         r.keys(entry, ("mass", "pitch_inertia", "origin", "cg", "coordinates", "points",
@@ -301,10 +307,7 @@ def _bodies(r: _Reader, table: dict, known) -> dict:
 
 def _joints(r: _Reader, table: dict, bodies: dict) -> dict:
     joints = {}
-    for name, entry in table.items():
-        where = f"joints.{name}"
-        if not isinstance(entry, dict):
-            r.fail(where, "", "must be a table")
+    for name, entry, where in r.entries(table, "joints"):
         r.keys(entry, ("type", "parent", "child", "description"), where)
         kind = entry.get("type", "pin")
         if kind != "pin":
@@ -364,10 +367,7 @@ def _network(r: _Reader, text, where: str, known):
 
 def _elements(r: _Reader, table: dict, bodies: dict, known) -> dict:
     out = {}
-    for name, entry in table.items():
-        where = f"elements.{name}"
-        if not isinstance(entry, dict):
-            r.fail(where, "", "must be a table")
+    for name, entry, where in r.entries(table, "elements"):
         r.keys(entry, ("between", "direction", "frame", "k", "c", "b", "network", "description"),
                where)
         pair = r.list(entry, "between", where, length=2)
@@ -385,10 +385,7 @@ def _elements(r: _Reader, table: dict, bodies: dict, known) -> dict:
 def _tyres(r: _Reader, table: dict, bodies: dict, known, elements: set) -> dict:
     out = {}
     inputs = set()
-    for i, (name, entry) in enumerate(table.items(), start=1):
-        where = f"tyres.{name}"
-        if not isinstance(entry, dict):
-            r.fail(where, "", "must be a table")
+    for i, (name, entry, where) in enumerate(r.entries(table, "tyres"), start=1):
         if name in elements:
             r.fail(where, "", f"{name!r} is also an element's name")
         r.keys(entry, ("point", "input", "position", "k", "c", "b", "network", "description"),
@@ -406,10 +403,7 @@ def _tyres(r: _Reader, table: dict, bodies: dict, known, elements: set) -> dict:
 
 def _outputs(r: _Reader, table: dict, bodies: dict, elements: dict, known) -> dict:
     out = {}
-    for name, entry in table.items():
-        where = f"outputs.{name}"
-        if not isinstance(entry, dict):
-            r.fail(where, "", "must be a table")
+    for name, entry, where in r.entries(table, "outputs"):
         r.keys(entry, (*_OUTPUT_KINDS, "direction", "frame", "description"), where)
         kinds = [k for k in _OUTPUT_KINDS if k in entry]
         if len(kinds) != 1:
@@ -443,10 +437,7 @@ def _outputs(r: _Reader, table: dict, bodies: dict, elements: dict, known) -> di
 def _metrics(r: _Reader, table: dict, outputs: dict, known) -> dict:
     from ..iso2631 import WEIGHTINGS
     out = {}
-    for name, entry in table.items():
-        where = f"metrics.{name}"
-        if not isinstance(entry, dict):
-            r.fail(where, "", "must be a table")
+    for name, entry, where in r.entries(table, "metrics"):
         r.keys(entry, ("output", "derivative", "weighting", "band", "description", "terms"), where)
         output = entry.get("output")
         if output not in outputs:
@@ -486,10 +477,7 @@ def _metrics(r: _Reader, table: dict, outputs: dict, known) -> dict:
 
 def _vector_sums(r: _Reader, table: dict, metrics: dict) -> dict:
     out = {}
-    for name, entry in table.items():
-        where = f"vector_sums.{name}"
-        if not isinstance(entry, dict):
-            r.fail(where, "", "must be a table")
+    for name, entry, where in r.entries(table, "vector_sums"):
         r.keys(entry, ("factors", "description"), where)
         factors = entry.get("factors")
         if not isinstance(factors, dict) or not factors:

@@ -18,7 +18,6 @@ from functools import partial
 from typing import Mapping
 
 from ..model import LinearModel, with_inputs
-from ..errors import ParameterError
 from ..parameters import ParameterSet
 from .catalog import load
 
@@ -51,11 +50,9 @@ def with_added(params: ParameterSet, specs) -> ParameterSet:
     specs : Mapping of str to ParameterSpec
         The added parameters; a name the truck has is refused.
     """
-    taken = sorted(set(specs) & set(SPECS))
-    if taken:
-        raise ParameterError(f"the truck already has a parameter {taken[0]!r}; an added "
-                             "parameter needs a new name")
-    return ParameterSet({**params.specs, **specs}, params.changed())
+    truck = vehicle().with_parameters(specs)         # refuses a name the truck has
+    return ParameterSet({**params.specs, **{n: truck.specs[n] for n in specs}},
+                        params.changed())
 
 
 def default_parameters(**overrides) -> ParameterSet:

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..layout_study import LAYOUTS, SITES, results_from_json
+from ..layout_study import SITES, results_from_json, table_rows
 from .render import Cell, Table
 
 __all__ = ["layout_section", "SECTION"]
@@ -19,27 +19,12 @@ SECTION = "Beyond the thesis: the best layout at every inerter site"
 def _tables(results, meta) -> list:
     tables = []
     for gravity in (False, True):
-        rows_of = [r for r in results if r.gravity == gravity]
-        if not rows_of:
+        if not any(r.gravity == gravity for r in results):
             continue
-        layouts = [lay for lay in LAYOUTS if any(r.layout == lay for r in rows_of)]
-        rows = []
-        for site in [s for s in SITES if any(r.site == s for r in rows_of)]:
-            by = {r.layout: r for r in rows_of if r.site == site}
-            s1 = by.get("S1")
-            cells = [Cell(site, numeric=False), Cell(f"{1000 * next(iter(by.values())).limit:.2f}")]
-            for lay in layouts:
-                r = by.get(lay)
-                if r is None:
-                    cells.append(Cell(""))
-                    continue
-                change = (f" ({100 * (r.objective / s1.objective - 1):+.1f} %)"
-                          if s1 is not None and lay != "S1" else "")
-                cells.append(Cell(f"{r.objective:.4f}{change}", mismatch=not r.feasible))
-            best = min((r for r in by.values() if r.feasible), key=lambda r: r.objective,
-                       default=None)
-            cells.append(Cell(best.layout if best else "-", numeric=False))
-            rows.append(cells)
+        layouts, rows = table_rows(results, gravity)
+        rows = [[Cell(site, numeric=False), Cell(f"{1000 * limit:.2f}")]
+                + [Cell("") if c is None else Cell(c[0], mismatch=not c[1]) for c in cells]
+                + [Cell(best or "-", numeric=False)] for site, limit, cells, best in rows]
         a0 = meta.get("baseline", {}).get(str(gravity))
         word = "with" if gravity else "without"
         tables.append(Table(
