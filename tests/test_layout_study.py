@@ -154,3 +154,17 @@ def test_a_layout_set_by_its_rule_is_the_layout_it_contains(outer, inner, rule):
     np.testing.assert_allclose(z_out, z_in, rtol=1e-4)
     order = study.ORDER
     assert order.index(inner) < order.index(outer)          # optimised first, to start from
+
+
+def test_ctrl_c_stops_the_study_and_its_workers_in_one_line_writing_nothing(tmp_path):
+    import signal
+    import time
+    out = tmp_path / "o"
+    proc = subprocess.Popen([sys.executable, "-m", "ridecomfort", "study", "layouts",
+                             "--workers", "2", "--out", str(out)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(6)                               # the workers are optimising by now
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130 and err.strip() == "ridecomfort study: interrupted", err
+    assert not out.exists()

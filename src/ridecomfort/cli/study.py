@@ -117,7 +117,6 @@ def _run_layouts(args) -> int:
                                "and --road-class")
     sites = _choices(args.sites, study.SITES, "site")
     layouts = _choices(args.layouts, study.LAYOUTS, "layout")
-    out = prepare_out_dir(args.out)
     total = 2 * len(sites) * len(layouts)
     with tqdm(total=total, unit="optimisation", file=sys.stderr, disable=None,
               desc="study layouts", dynamic_ncols=True) as bar:
@@ -128,6 +127,7 @@ def _run_layouts(args) -> int:
         bar.set_description("comfort-vs-travel fronts")
         fronts = study.study_fronts(results, seed=args.seed)
     tables = study.study_markdown(results)
+    out = prepare_out_dir(args.out)          # after the minutes of work: Ctrl-C leaves nothing
     text = study.study_json(results, fronts, population=args.population,
                             generations=args.generations, seed=args.seed)
     write_files_atomic({out / "layouts.json": text,

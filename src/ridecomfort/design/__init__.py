@@ -11,6 +11,7 @@ Pareto plot and a summary.
 """
 from __future__ import annotations
 
+import contextlib
 import math
 import sys
 
@@ -51,7 +52,9 @@ def optimize(spec: OptimizeSpec, *, workers: int = 1, scheduler=None,
     total = per_generation * (spec.generations + 1)     # an estimate: a search may stop early
     if len(spec.objectives) == 1 and spec.polish:
         total += 30 * (n + 1)                           # the polish: a few dozen gradients
-    with ChunkRunner(workers, scheduler) as runner, \
-            tqdm(total=total, unit="design", file=sys.stderr, disable=not progress,
-                 desc="optimize", dynamic_ncols=True) as bar:
-        return search(DesignProblem(spec, runner, bar), x0)
+    # no tqdm at all without a bar: its write lock is a multiprocessing lock, which a worker
+    # process of the layout study would leak (a resource_tracker warning) when stopped
+    bar = (tqdm(total=total, unit="design", file=sys.stderr, desc="optimize",
+                dynamic_ncols=True) if progress else contextlib.nullcontext())
+    with ChunkRunner(workers, scheduler) as runner, bar:
+        return search(DesignProblem(spec, runner, bar if progress else None), x0)
