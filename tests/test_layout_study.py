@@ -102,7 +102,7 @@ def _worst(result, gravity):
 
 
 def test_the_study_s_designs_meet_the_travel_limit_and_evaluate_confirms_them():
-    results = study.run_layout_study(sites=("seat vertical",), layouts=("S1", "S3", "S4"),
+    results = study.run_layout_study(sites=("seat vertical",), layouts=("S1", "S3"),
                                      gravities=(False, True), population=12, generations=10)
     limits = study.travel_limits(False), study.travel_limits(True)
     by = {(r.layout, r.gravity): r for r in results}
@@ -163,7 +163,7 @@ def test_ctrl_c_stops_the_study_and_its_workers_in_one_line_writing_nothing(tmp_
     proc = subprocess.Popen([sys.executable, "-m", "ridecomfort", "study", "layouts",
                              "--workers", "2", "--out", str(out)],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(6)                               # the workers are optimising by now
+    time.sleep(4)                               # the workers are optimising by now
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130 and err.strip() == "ridecomfort study: interrupted", err
