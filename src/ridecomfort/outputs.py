@@ -3,13 +3,14 @@
 Every writer (CLI verbs, the sweep, the report) goes through these functions. A file is written to
 a temporary name in its target directory and renamed into place only when complete (``os.replace``
 is atomic on POSIX), with the mode an ordinary ``open(..., "w")`` would give under the current
-umask (``mkstemp`` alone gives 0600). On any failure or interrupt the temporary files are removed.
+umask. On any failure or interrupt the temporary files are removed: a temporary's name is
+recorded before the file is made, so there is no instant at which an interrupt could orphan it.
 """
 from __future__ import annotations
 
 import contextlib
 import os
-import tempfile
+import secrets
 from pathlib import Path
 
 from .errors import RideComfortError
@@ -25,12 +26,23 @@ def file_mode() -> int:
     return 0o666 & ~mask
 
 
-def _temporary(path: Path) -> str:
+def _temporary(path: Path, temps: list) -> str:
+    """Create an empty temporary file beside ``path`` and append its name to ``temps``.
+
+    The name is appended *before* the file is created (``O_EXCL``, mode 0o666 under the umask),
+    so an interrupt arriving at any instant leaves no file that ``temps`` does not list: the
+    cleanup then removes it, or finds nothing there.
+    """
     parent = path.parent if str(path.parent) else Path(".")
-    fd, tmp = tempfile.mkstemp(dir=parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.fchmod(fd, file_mode())
-    os.close(fd)
-    return tmp
+    flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0)
+    while True:
+        tmp = str(parent / f".{path.name}.{secrets.token_hex(8)}.tmp")
+        temps.append(tmp)
+        try:
+            os.close(os.open(tmp, flags, 0o666))
+            return tmp
+        except FileExistsError:     # another writer's (2**-64 a try): not ours to remove
+            temps.pop()
 
 
 def _remove(paths) -> None:
@@ -57,18 +69,16 @@ def atomic_path(path):
         The file to write.
     """
     path = Path(path)
+    temps = []
     try:
-        tmp = _temporary(path)
-    except OSError as exc:
-        raise RideComfortError(f"cannot write {path}: {exc.strerror or exc}") from None
-    try:
+        tmp = _temporary(path, temps)
         yield Path(tmp)
         os.replace(tmp, path)
     except OSError as exc:
-        _remove([tmp])
+        _remove(temps)
         raise RideComfortError(f"cannot write {path}: {exc.strerror or exc}") from None
     except BaseException:
-        _remove([tmp])
+        _remove(temps)
         raise
 
 
@@ -83,11 +93,11 @@ def write_files_atomic(files: dict) -> None:
     files : dict of Path to str or bytes
         What to write where.
     """
-    temps = []
+    temps, names = [], []           # (temporary, target) pairs; every temporary name made
     try:
         for path, data in files.items():
             path = Path(path)
-            tmp = _temporary(path)
+            tmp = _temporary(path, names)
             temps.append((tmp, path))
             payload = data.encode("utf-8") if isinstance(data, str) else data
             with open(tmp, "wb") as fh:
@@ -95,10 +105,10 @@ def write_files_atomic(files: dict) -> None:
         for tmp, path in temps:
             os.replace(tmp, path)
     except OSError as exc:
-        _remove(t for t, _ in temps)
+        _remove(names)
         raise RideComfortError(f"cannot write output: {exc.strerror or exc}") from None
     except BaseException:
-        _remove(t for t, _ in temps)
+        _remove(names)
         raise
 
 
