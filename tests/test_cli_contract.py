@@ -15,7 +15,7 @@ import pytest
 
 from ridecomfort import outputs, sweep
 from ridecomfort.sweep import run as sweep_run
-from ridecomfort.cli import main
+from ridecomfort.cli import Terminated, main
 from ridecomfort.errors import RideComfortError, RunError
 
 BIG_GRID = """
@@ -156,6 +156,28 @@ def test_any_failure_is_one_line_and_the_traceback_only_on_request(monkeypatch, 
     lines = err.splitlines()
     assert lines[0].startswith(f"ridecomfort evaluate: {message}")     # the line comes first
     assert "warning: RuntimeWarning: invalid value" in lines[1] and "Traceback" in err
+
+
+@pytest.mark.parametrize("interrupt,status,line", [
+    (KeyboardInterrupt, 130, "interrupted"), (Terminated, 143, "terminated")])
+def test_an_error_raised_while_an_interrupt_unwinds_reports_the_interrupt(monkeypatch, capsys,
+                                                                          interrupt, status, line):
+    """A library's cleanup failing as Ctrl-C unwinds it (CI once saw 'Bad file descriptor', exit
+    1): the run ended because of the interrupt, and that is what the status and line say."""
+    from ridecomfort.cli import evaluate as verb
+
+    def cleanup_fails(*args, **kwargs):
+        try:
+            raise interrupt()
+        finally:
+            try:
+                raise OSError(9, "Bad file descriptor")
+            except OSError:
+                raise RideComfortError("cannot write x: Bad file descriptor") from None
+
+    monkeypatch.setattr(verb, "evaluate", cleanup_fails)
+    assert main(["evaluate"]) == status
+    assert capsys.readouterr().err == f"ridecomfort evaluate: {line}\n"
 
 
 def test_warnings_come_after_the_output(monkeypatch, capsys):

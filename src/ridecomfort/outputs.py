@@ -36,18 +36,23 @@ def _temporary(path: Path, temps: list) -> str:
     parent = path.parent if str(path.parent) else Path(".")
     flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0)
     while True:
-        tmp = str(parent / f".{path.name}.{secrets.token_hex(8)}.tmp")
+        tmp = str(parent / f".{path.name}.{secrets.token_hex(4)}.tmp")
         temps.append(tmp)
         try:
             os.close(os.open(tmp, flags, 0o666))
             return tmp
-        except FileExistsError:     # another writer's (2**-64 a try): not ours to remove
+        except FileExistsError:     # another writer's (2**-32 a try): not ours to remove
             temps.pop()
+        except OSError:             # not made (e.g. the name is too long)
+            temps.pop()
+            raise
 
 
 def _remove(paths) -> None:
+    """Best-effort cleanup: a name that was never made, or cannot be removed, is passed over so
+    that the error being reported is the one that stopped the writer."""
     for tmp in paths:
-        with contextlib.suppress(FileNotFoundError):
+        with contextlib.suppress(OSError):
             os.unlink(tmp)
 
 
@@ -201,10 +206,13 @@ def probe_writable(path, size: int = 0) -> Path:
         raise RideComfortError(f"{path} is a directory; give a file name")
     if path.exists() and (not os.access(path, os.W_OK) or not path.stat().st_mode & 0o222):
         raise RideComfortError(f"{path} is read-only; remove it or choose another name")
+    temps = []
     try:
-        _remove([_temporary(path)])
+        _temporary(path, temps)
     except OSError as exc:
         raise RideComfortError(f"cannot write {path}: {exc.strerror or exc}") from None
+    finally:
+        _remove(temps)
     if size:
         st = os.statvfs(parent)
         free = st.f_bavail * st.f_frsize

@@ -92,8 +92,25 @@ def _one_line(text: str, limit: int = 300) -> str:
     return text if len(text) <= limit else text[:limit - 3] + "..."
 
 
+def _interrupt(exc: BaseException) -> BaseException | None:
+    """The Ctrl-C or SIGTERM an exception was raised while handling, if any.
+
+    Cleanup code (a library's ``finally``, a closing file) can fail as an interrupt unwinds it,
+    e.g. ``OSError: Bad file descriptor``; the run ended because of the interrupt, so that is what
+    the user is told, not the secondary error.
+    """
+    seen = set()
+    while exc is not None and id(exc) not in seen:
+        if isinstance(exc, (KeyboardInterrupt, Terminated)):
+            return exc
+        seen.add(id(exc))
+        exc = exc.__context__
+    return None
+
+
 def _failure(exc: BaseException) -> tuple[int, str]:
     """Exit status and the one line (after 'ridecomfort VERB: ') for an exception."""
+    exc = _interrupt(exc) or exc
     if isinstance(exc, RideComfortError):
         return 2, f"error: {_one_line(exc)}"
     if isinstance(exc, RunError):
