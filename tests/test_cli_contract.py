@@ -180,6 +180,34 @@ def test_an_error_raised_while_an_interrupt_unwinds_reports_the_interrupt(monkey
     assert capsys.readouterr().err == f"ridecomfort evaluate: {line}\n"
 
 
+@pytest.mark.parametrize("interrupt,status,line", [
+    (KeyboardInterrupt, 130, "interrupted"), (Terminated, 143, "terminated")])
+def test_an_interrupt_a_finaliser_swallows_still_ends_the_verb(monkeypatch, capsys, interrupt,
+                                                                status, line):
+    """Ctrl-C landing in a finaliser (a weakref callback, a __del__) is printed by Python as
+    'Exception ignored' and lost; CI saw a run go on to exit 0 that way. It is raised again."""
+    import gc
+    import time
+
+    from ridecomfort.cli import evaluate as verb
+
+    class Finalised:
+        def __del__(self):
+            raise interrupt()             # as if the signal came while the finaliser ran
+
+    def runs_on(*args, **kwargs):
+        Finalised()                       # collected at once: the interrupt is swallowed
+        gc.collect()
+        end = time.monotonic() + 5.0
+        while time.monotonic() < end:     # the verb's work, which the interrupt must end
+            sum(range(1000))
+        raise AssertionError("the interrupt was lost")
+
+    monkeypatch.setattr(verb, "evaluate", runs_on)
+    assert main(["evaluate"]) == status
+    assert capsys.readouterr().err == f"ridecomfort evaluate: {line}\n"
+
+
 def test_warnings_come_after_the_output(monkeypatch, capsys):
     import warnings
 

@@ -10,17 +10,16 @@ a full disk, a Dask failure) is one line and exit status 1; SIGTERM and Ctrl-C e
 from __future__ import annotations
 
 import argparse
-import contextlib
 import importlib
 import os
 import signal
 import sys
-import threading
 import traceback
 import warnings
 
 from .. import __version__
 from ..errors import RideComfortError, RunError
+from .signals import Terminated, interrupts_delivered
 
 __all__ = ["TRACEBACK_ENV", "VERBS", "build_parser", "Terminated", "traceback_wanted", "main", "run"]
 
@@ -58,28 +57,6 @@ def build_parser() -> argparse.ArgumentParser:
     for name in VERBS:
         importlib.import_module(f"{__name__}.{name}").register(sub)
     return parser
-
-
-class Terminated(BaseException):
-    """SIGTERM, raised in the main thread so that cleanup runs (temporary files, worker
-    processes) and the command ends with one line and status 143 (128 + SIGTERM)."""
-
-
-@contextlib.contextmanager
-def _sigterm_raises():
-    """Turn SIGTERM into :class:`Terminated` while a verb runs (main thread only)."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-
-    def handler(signum, frame):
-        raise Terminated()
-
-    previous = signal.signal(signal.SIGTERM, handler)
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGTERM, previous)
 
 
 def traceback_wanted() -> bool:
@@ -163,7 +140,7 @@ def main(argv=None) -> int:
     verbose = traceback_wanted()
     with warnings.catch_warnings(record=True) as caught:
         try:
-            with _sigterm_raises():
+            with interrupts_delivered():
                 code = int(args.func(args) or 0)
         except BrokenPipeError:     # e.g. `ridecomfort parameters | head`
             # no traceback; point stdout at devnull so the final flush does not fail again, and
