@@ -40,6 +40,9 @@ def short_run(tmp_path_factory):
 #: The truck's Table 3.5 outputs by direction (thesis section 3.2.6).
 VERTICAL = ("seat_vertical", "seat_vertical_deflection", "cab_deflection")
 FORE_AFT = ("seat_fore_aft", "seat_fore_aft_deflection")
+#: Not in Table 3.5: each cab mount's own stroke.
+CAB_MOUNTS = ("cab_front_fore_aft_deflection", "cab_front_vertical_deflection",
+              "cab_rear_vertical_deflection")
 HALF_CAR = Path(__file__).parent / "data" / "half_car_seat.toml"
 
 
@@ -69,7 +72,7 @@ def test_fore_aft_gap_is_gravity_geometric_stiffness(short_run):
     assert ("x_s", "theta_c") in top and ("theta_c", "theta_c") in top
     # the twin has gravity: every output is judged against the gravity model, within its limit
     # (the cab's pitch too: 6 % off the thesis model, 0.2 % off the gravity model)
-    assert set(data["outputs"]) == {*VERTICAL, *FORE_AFT, "cab_pitch"}
+    assert set(data["outputs"]) == {*VERTICAL, *FORE_AFT, *CAB_MOUNTS, "cab_pitch"}
     for name, o in data["outputs"].items():
         assert o["judged_against"] == "gravity model" and o["within_limit"], name
         assert o["nrms_difference_vs_gravity_model"] == diag["linear_with_gravity_stiffness"][name]
@@ -133,7 +136,7 @@ def test_progress_bar_on_stderr(short_run):
 def test_files_share_one_mode_and_no_temporaries(short_run):
     _, out = short_run
     modes = {p.name: p.stat().st_mode & 0o777 for p in out.iterdir()}
-    assert len(modes) == 9 and set(modes.values()) == {file_mode()}, modes   # 6 outputs
+    assert len(modes) == 12 and set(modes.values()) == {file_mode()}, modes   # 9 outputs
 
 
 def test_sigterm_while_writing_leaves_no_temporary_file(tmp_path):

@@ -107,3 +107,33 @@ def test_frf_refuses_bad_speed_and_frequencies(bad):
     args = {"f": [1.0], "speed": 10.0, **bad}
     with pytest.raises(RideComfortError):
         frf(_one_mass(), args["f"], args["speed"])
+
+
+@pytest.mark.parametrize("engine", ["modal", "update", "direct"])
+def test_a_sweep_of_the_geometry_an_output_depends_on_equals_each_configuration_alone(engine):
+    """The seat's mount lever arm l_cs moves the seat's deflection outputs (their coefficients
+    vary over the batch): every configuration as if evaluated alone (once an internal error)."""
+    road = Road.iso("B")
+    l_cs = np.array([0.1, 0.23, 0.4, 0.23])
+    c_sz = np.array([600.0, 788.0, 900.0, 1200.0])    # two configurations share their outputs
+    model = tractor_semitrailer(l_cs=l_cs, c_sz=c_sz)
+    assert model.outputs_vary()
+    batch = evaluate(model, 25.0, road, engine=engine)
+    for i in range(l_cs.size):
+        one = evaluate(tractor_semitrailer(l_cs=l_cs[i], c_sz=c_sz[i]), 25.0, road,
+                       engine=engine)
+        for name, value in one.metrics.items():
+            np.testing.assert_allclose(batch.metrics[name][i], value, rtol=1e-9, err_msg=name)
+
+
+def test_one_output_matrix_for_a_batch_whose_outputs_vary_is_refused():
+    model = tractor_semitrailer(l_cs=np.array([0.1, 0.4]))
+    with pytest.raises(RideComfortError, match="output 'seat_vertical_deflection' .* varies over the batch"):
+        model.output_matrices()
+    Cq, Cu = model.output_matrices(batched=True)
+    assert Cq.shape == (2, len(model.outputs), len(model.dofs)) and Cu.shape[:2] == (2, 9)
+    np.testing.assert_array_equal(Cq[1], tractor_semitrailer(l_cs=0.4).output_matrices()[0])
+    same = tractor_semitrailer(l_cs=np.array([0.23, 0.23]))             # an array, one value
+    assert not same.outputs_vary()
+    np.testing.assert_array_equal(same.output_matrices()[0],
+                                  tractor_semitrailer().output_matrices()[0])

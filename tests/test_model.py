@@ -18,7 +18,9 @@ def test_dofs_in_the_order_of_eq31():
     assert m.dofs == ("x_s", "z_s", "x_c", "z_c", "theta_c", "x_tr", "z_tr", "theta_tr",
                       "theta_st", "z_1", "z_2", "z_3", "z_4", "z_5")
     assert m.output_names == ("seat_fore_aft", "seat_vertical", "seat_fore_aft_deflection",
-                              "seat_vertical_deflection", "cab_deflection", "cab_pitch")
+                              "seat_vertical_deflection", "cab_deflection", "cab_pitch",
+                              "cab_front_fore_aft_deflection", "cab_front_vertical_deflection",
+                              "cab_rear_vertical_deflection")
 
 
 def test_mass_matrix_entries_against_eq47():

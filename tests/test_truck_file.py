@@ -31,8 +31,12 @@ def test_the_file_built_truck_equals_the_hand_written_builder(case):
     for name in ("M", "C", "K", "Kf", "Cf", "Mf"):
         assert _close(getattr(mats, name), REFERENCE[f"{case}_{name}"]) <= 1e-12, name
     Cq, Cu = model.output_matrices()
-    assert _close(Cq, REFERENCE[f"{case}_Cq"]) <= 1e-12
-    assert _close(Cu, REFERENCE[f"{case}_Cu"]) <= 1e-12
+    n = REFERENCE[f"{case}_Cq"].shape[0]            # the builder's outputs: Table 3.5's and more
+    assert model.output_names[n:] == ("cab_front_fore_aft_deflection",
+                                      "cab_front_vertical_deflection",
+                                      "cab_rear_vertical_deflection")
+    assert _close(Cq[:n], REFERENCE[f"{case}_Cq"]) <= 1e-12
+    assert _close(Cu[:n], REFERENCE[f"{case}_Cu"]) <= 1e-12
     np.testing.assert_allclose(model.input_positions, REFERENCE[f"{case}_positions"], rtol=1e-12)
 
 
@@ -48,3 +52,17 @@ def test_a_copy_of_the_file_builds_the_same_model(tmp_path):
     for name in ("M", "C", "K", "Kf"):
         np.testing.assert_array_equal(getattr(copy.matrices(), name),
                                       getattr(builtin.matrices(), name))
+
+
+def test_the_cab_mount_strokes_are_their_elements_coordinates():
+    """Not in the thesis: each cab mount's own deflection (a layout's travel at a cab site) is
+    the coordinate d = a.q of its element, the one its spring force k d acts on."""
+    model = tractor_semitrailer(l_cf=0.8)
+    Cq, Cu = model.output_matrices()
+    struts = {s.name: s for s in model.struts}
+    for element in ("cab front fore-aft", "cab front vertical", "cab rear vertical"):
+        row = model.output_names.index(element.replace(" ", "_").replace("-", "_")
+                                       + "_deflection")
+        a = np.array([struts[element].dofs.get(d, 0.0) for d in model.dofs], dtype=float)
+        np.testing.assert_array_equal(Cq[row], a)
+        assert np.count_nonzero(a) >= 2 and not Cu[row].any()

@@ -383,6 +383,9 @@ def evaluate(model: LinearModel, speed: float, road: Road, *, tol: float = DEFAU
     Evaluation
     """
     _check_engine(engine, EVALUATE_ENGINES)
+    if model.outputs_vary():
+        return _evaluate_by_outputs(model, speed, road, tol, engine, panels_per_decade,
+                                    max_refinements)
     plan = integration_plan(model, speed, road, tol=tol, panels_per_decade=panels_per_decade,
                             max_refinements=max_refinements)
     batch = model.batch_shape
@@ -410,6 +413,36 @@ def evaluate(model: LinearModel, speed: float, road: Road, *, tol: float = DEFAU
         with ThreadPoolExecutor(len(jobs)) as pool:
             results = list(pool.map(lambda job: job(), jobs))
     ms, err, level, path = (np.concatenate(r) for r in zip(*results))
+    return _evaluation(model, plan, batch, ms, err, level, path, engine)
+
+
+def _evaluate_by_outputs(model: LinearModel, speed, road, tol, engine, panels_per_decade,
+                         max_refinements) -> Evaluation:
+    """:func:`evaluate` for a batch whose output matrices differ between configurations (a sweep
+    of the geometry an output's point depends on): the configurations are taken in groups that
+    share their output matrices, each through the same engines with its own plan; the results
+    are those of each configuration evaluated alone."""
+    batch = model.batch_shape
+    b = int(np.prod(batch, dtype=np.int64))
+    Cq, Cu = model.output_matrices(batched=True)
+    rows = np.concatenate([Cq.reshape(b, -1), Cu.reshape(b, -1)], axis=1)
+    _, first, inverse = np.unique(rows, axis=0, return_index=True, return_inverse=True)
+    inverse = inverse.reshape(-1)
+    flat = _flatten(model.matrices())
+    mod = modification.modification_of(model) if engine == "update" else None
+    n_metrics = len(model.metrics)
+    ms, err = np.empty((b, n_metrics)), np.empty((b, n_metrics))
+    level, path = None, np.empty(b, dtype=int)
+    for g, config in enumerate(first):
+        idx = np.flatnonzero(inverse == g)
+        fixed = model.with_fixed_outputs(int(config))
+        plan = integration_plan(fixed, speed, road, tol=tol, panels_per_decade=panels_per_decade,
+                                max_refinements=max_refinements)
+        part = _evaluate_part(fixed, _take(flat, idx), plan, engine,
+                              None if mod is None else modification.take(mod, idx), idx)
+        if level is None:
+            level = np.empty((b, part[2].shape[1]), dtype=int)
+        ms[idx], err[idx], level[idx], path[idx] = part
     return _evaluation(model, plan, batch, ms, err, level, path, engine)
 
 

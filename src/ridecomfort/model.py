@@ -37,7 +37,7 @@ from typing import Callable, Mapping
 
 import numpy as np
 
-from .errors import UnstableModelError
+from .errors import RideComfortError, UnstableModelError
 from .metrics import MetricSpec, VectorSum  # noqa: F401  (their home; imported from here too)
 
 __all__ = [
@@ -583,12 +583,51 @@ class LinearModel:
         shape = {k: batch + (n, n if k in ("M", "C", "K") else m) for k in flat}
         return Matrices(*(flat[k].reshape(shape[k]) for k in ("M", "C", "K", "Kf", "Cf", "Mf")))
 
-    def output_matrices(self) -> tuple[np.ndarray, np.ndarray]:
-        """(Cq, Cu): outputs ``y = Cq q + Cu u``, shapes (n_out, n) and (n_out, m) [m/m]."""
+    def output_matrices(self, batched: bool = False) -> tuple[np.ndarray, np.ndarray]:
+        """(Cq, Cu): outputs ``y = Cq q + Cu u``, shapes (n_out, n) and (n_out, m) [m/m].
+
+        An output's coefficients may depend on the geometry (a point's lever arm), so they vary
+        over a batch that varies it. With ``batched`` the shapes are (*batch_shape, n_out, n)
+        and (*batch_shape, n_out, m); without, a batch whose outputs vary is refused (a
+        :class:`RideComfortError` naming the output): an engine that takes one output matrix
+        for the batch would be wrong for all but one configuration.
+        """
         inputs = tuple(r.name for r in self.road_inputs)
-        Cq = np.stack([self._row(o.dofs, self.dofs, ()) for o in self.outputs])
-        Cu = np.stack([self._row(o.road, inputs, ()) for o in self.outputs])
+        outputs, batch = self.outputs, self.batch_shape if batched else ()
+        if not batched and any(np.ndim(v) for v in self._output_values()):
+            if self.outputs_vary():
+                name = next(o.name for o in self.outputs
+                            if any(np.ndim(v) and np.ptp(v) for v in (*o.dofs.values(),
+                                                                      *o.road.values())))
+                raise RideComfortError(
+                    f"output {name!r} of model {self.name!r} varies over the batch (the "
+                    "geometry it depends on does); evaluate its configurations one at a time")
+            outputs = self.with_fixed_outputs(0).outputs
+        Cq = np.stack([self._row(o.dofs, self.dofs, batch) for o in outputs], axis=-2)
+        Cu = np.stack([self._row(o.road, inputs, batch) for o in outputs], axis=-2)
         return Cq, Cu
+
+    def _output_values(self):
+        return [v for o in self.outputs for v in (*o.dofs.values(), *o.road.values())]
+
+    def outputs_vary(self) -> bool:
+        """Do the output coefficients differ between the batch's configurations?"""
+        return any(np.ndim(v) and np.ptp(v) for v in self._output_values())
+
+    def with_fixed_outputs(self, index: int) -> "LinearModel":
+        """The model with every output coefficient taken at configuration ``index`` of the
+        flattened batch (scalars): the output matrices of that configuration for the whole
+        batch."""
+        batch = self.batch_shape
+
+        def at(value):
+            a = np.asarray(value, dtype=float)
+            return float(np.broadcast_to(a, batch).reshape(-1)[index]) if a.ndim else value
+
+        outputs = tuple(replace(o, dofs={k: at(v) for k, v in o.dofs.items()},
+                                road={k: at(v) for k, v in o.road.items()})
+                        for o in self.outputs)
+        return replace(self, outputs=outputs)
 
     def state_space(self):
         """(A, B, C, D) with state x = (q, q'), input u, outputs y (thesis eq. 50-55).

@@ -16,13 +16,12 @@ contained one is a value of 0 (S3 from S1, S5 from S4, S6 from S5, S8 from S7), 
 is a series spring made 1000x stiff (S2, S7, S8 from S6) or Ning's 1 g series inerter. The
 table's differences between layouts are then the layouts', not the search's luck.
 
-The travel constraint: the site's RMS deflection may not exceed the thesis's passive suspension
-(its Table 3 values, no inerter) at its own worst condition, 90 km/h on class B. A mechanism is
-sized for the travel the passive suspension uses, so a layout may not buy comfort with travel.
-The truck's outputs have a deflection for the seat's two elements and one for the cab
-(``cab_deflection_rms``: the cab's centre of gravity against the chassis point under it,
-vertical; the thesis's cab travel), which bounds all three cab sites; the fore-aft bushing's
-own travel is not among them.
+The travel constraint: the site's RMS deflection (its own element's stroke, e.g.
+``cab_front_fore_aft_deflection_rms``) may not exceed the thesis's passive suspension's (its
+Table 3 values, no inerter) at its own worst condition, 90 km/h on class B. A mechanism is sized
+for the travel the passive suspension uses, so a layout may not buy comfort with travel. (The
+thesis's cab deflection, the cab's centre of gravity against the chassis under it, would not do
+for the cab sites: a fore-aft bushing's stroke barely moves it.)
 
 Bounds (stated in :data:`BOUNDS`): the main spring 1/4-4x the thesis's, the damper 1/10-4x, the
 inertances 0 to ~3x the thesis's largest (seat 100 kg, cab 1000 kg), the centring springs of
@@ -52,9 +51,9 @@ __all__ = ["SITES", "LAYOUTS", "BOUNDS", "SPEEDS_KMH", "ROAD_CLASSES", "OBJECTIV
 SITES = {
     "seat vertical": ("sz", "seat_vertical_deflection_rms", 100.0),
     "seat fore-aft": ("sx", "seat_fore_aft_deflection_rms", 100.0),
-    "cab front vertical": ("cfz", "cab_deflection_rms", 1000.0),
-    "cab rear vertical": ("crz", "cab_deflection_rms", 1000.0),
-    "cab front fore-aft": ("cfx", "cab_deflection_rms", 1000.0),
+    "cab front vertical": ("cfz", "cab_front_vertical_deflection_rms", 1000.0),
+    "cab rear vertical": ("crz", "cab_rear_vertical_deflection_rms", 1000.0),
+    "cab front fore-aft": ("cfx", "cab_front_fore_aft_deflection_rms", 1000.0),
 }
 #: The layouts: Smith's S1-S8 (thesis Fig. 2.12) and Ning's device in parallel with a spring and
 #: a damper ("Ning"); the extra values each needs beyond k, c, b.
