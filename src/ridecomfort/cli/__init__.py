@@ -164,9 +164,15 @@ def run() -> None:
 
     Once :func:`main` has returned, the outcome is decided and printed; a Ctrl-C or SIGTERM
     arriving while the interpreter shuts down is then ignored, so that it can neither print a
-    traceback from inside an exit handler nor turn a finished run's status into a kill.
+    traceback from inside an exit handler nor turn a finished run's status into a kill. A
+    Ctrl-C before a verb starts (while the command line and its modules load) is one line too.
     """
-    code = main()
+    try:
+        code = main()
+    except KeyboardInterrupt:       # before main's handlers: loading the verbs' modules
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        print("ridecomfort: interrupted", file=sys.stderr)
+        code = 130
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, signal.SIG_IGN)
     sys.exit(code)
