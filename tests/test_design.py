@@ -269,3 +269,38 @@ def test_a_search_started_from_a_design_is_at_least_as_good_as_it():
     a = full.best["metrics"]["body_vertical_wrms"]
     assert warm.best["metrics"]["body_vertical_wrms"] <= a * (1 + 1e-12)
     assert cold.best["metrics"]["body_vertical_wrms"] > a * (1 + 1e-4)    # x0 made the difference
+
+
+def test_the_search_computes_only_the_metrics_it_needs_and_reports_every_one():
+    """The engine's work grows with the outputs its metrics need: the search evaluates the
+    objective's and the constraints' metrics only (the tyre load is neither here); the result
+    reports every metric, the needed ones exactly as the search saw them."""
+    spec = _quarter(generations=2)
+    prob = design.DesignProblem(spec, ChunkRunner())
+    x = prob.values(np.array([[0.2, 0.3], [0.6, 0.7]]))
+    needed = prob.metrics(x)
+    assert set(needed) == {"body_vertical_wrms", "suspension_deflection_rms"}
+    every = prob.metrics(x, every=True)
+    assert list(every) == ["body_vertical_wrms", "suspension_deflection_rms", "tyre_load_rms"]
+    for k, v in needed.items():
+        np.testing.assert_array_equal(every[k], v)
+    alone = _metrics(x[:, 0], x[:, 1])
+    np.testing.assert_allclose(every["tyre_load_rms"][:, 0, 0], alone["tyre_load_rms"], rtol=1e-6)
+    res = design.optimize(spec)
+    assert set(res.best["metrics"]) == set(every) and res.best["metrics"]["tyre_load_rms"] > 0
+    model = load("quarter_car").model()
+    assert [m.name for m in model.with_metrics(["tyre_load_rms"]).metrics] == ["tyre_load_rms"]
+    with pytest.raises(RideComfortError, match="no metric 'tyre_force'"):
+        model.with_metrics(["tyre_force"])
+
+
+def test_a_vector_sum_keeps_the_metrics_it_combines():
+    from ridecomfort.vehicles.tractor_semitrailer import tractor_semitrailer
+
+    model = tractor_semitrailer().with_metrics(["seat_combined_wrms"])
+    assert [m.name for m in model.metrics] == ["seat_fore_aft_wrms", "seat_vertical_wrms"]
+    ev = rc.evaluate(model, 25.0, rc.Road.iso("A"))
+    full = rc.evaluate(tractor_semitrailer(), 25.0, rc.Road.iso("A"))
+    assert set(ev.metrics) == {"seat_fore_aft_wrms", "seat_vertical_wrms", "seat_combined_wrms"}
+    np.testing.assert_allclose(ev.metrics["seat_combined_wrms"],
+                               full.metrics["seat_combined_wrms"], rtol=1e-5)

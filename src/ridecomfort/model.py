@@ -610,6 +610,27 @@ class LinearModel:
     def _output_values(self):
         return [v for o in self.outputs for v in (*o.dofs.values(), *o.road.values())]
 
+    def with_metrics(self, names) -> "LinearModel":
+        """The model computing only the metrics and vector sums ``names`` (and the metrics those
+        vector sums combine): an engine's work grows with the outputs its metrics need, so a
+        search that needs two of the truck's twelve runs faster on this model.
+
+        Parameters
+        ----------
+        names : iterable of str
+            Metric and vector-sum names of the model.
+        """
+        names = set(names)
+        known = {m.name for m in self.metrics} | {v.name for v in self.vector_sums}
+        unknown = sorted(names - known)
+        if unknown:
+            raise RideComfortError(f"model {self.name!r} has no metric {unknown[0]!r}; it has "
+                                   f"{', '.join(sorted(known))}")
+        sums = tuple(v for v in self.vector_sums if v.name in names)
+        keep = names | {n for v in sums for n in v.factors}
+        return replace(self, metrics=tuple(m for m in self.metrics if m.name in keep),
+                       vector_sums=sums)
+
     def outputs_vary(self) -> bool:
         """Do the output coefficients differ between the batch's configurations?"""
         return any(np.ndim(v) and np.ptp(v) for v in self._output_values())

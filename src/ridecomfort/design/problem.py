@@ -40,7 +40,11 @@ class DesignProblem:
     def __init__(self, spec: OptimizeSpec, runner: ChunkRunner, progress=None):
         self.spec, self.runner, self.progress = spec, runner, progress
         self.dims = spec.sweep.dimensions
-        self.base = task_base(spec.sweep)
+        needed = {c.metric for c in spec.constraints}
+        for name, _, expr in spec.objectives:
+            needed |= {name} if expr is None else set(expr.names)
+        # the search computes only what it needs (the engine's work grows with the outputs)
+        self.base = {**task_base(spec.sweep), "metrics": tuple(sorted(needed))}
         self.evaluations = 0
         self.unusable = 0          # designs the engine could not evaluate (NaN metrics)
         self.units: dict = {}
@@ -89,22 +93,44 @@ class DesignProblem:
         return out
 
     # --------------------------------------------------------------------------- evaluation
-    def metrics(self, x: np.ndarray) -> dict:
-        """Every metric of designs ``x`` (n, n_var) [variables' units] in every condition:
+    def metrics(self, x: np.ndarray, every: bool = False) -> dict:
+        """The metrics the objectives and constraints need (with ``every``, all the vehicle's
+        too) of designs ``x`` (n, n_var) [variables' units] in every condition:
         {name: (n, n_speeds, n_roads)} [SI]. A design the engine cannot evaluate (its
         frequency integration does not converge) has NaN metrics, counted in ``unusable``: an
         infinitely bad, infeasible design to the search.
+
+        The needed metrics are always those of the search's own evaluation (the integration's
+        refinement depends on which metrics it serves, to within its tolerance), so that a
+        design found feasible stays feasible when reported with ``every``.
 
         Parameters
         ----------
         x : ndarray
             Values of the variables [their units].
+        every : bool
+            Also every other metric of the vehicle (for reporting a result).
         """
         x = np.atleast_2d(np.asarray(x, dtype=float))
         n = x.shape[0]
         points = {d.name: x[:, j] for j, d in enumerate(self.dims)}
         values = parameter_values(self.spec.sweep, points)
         bar = self.progress if self.progress is not None else _NoBar(n)
+        out = self._needed(values, n, bar)
+        if every:                   # in the vehicle's order; a failing design: the needed only
+            try:
+                rest = self._run(values, n, self.spec.sweep.chunk_size, _NoBar(n), None)
+            except RideComfortError:
+                rest = {}
+            out = {**{k: out.get(k, v) for k, v in rest.items()}, **out}
+        for name, _, expr in self.spec.objectives:       # expression objectives, per condition
+            if expr is not None:
+                out[name] = np.asarray(expr.evaluate({k: out[k] for k in expr.names}), float)
+        self.evaluations += n
+        return out
+
+    def _needed(self, values: dict, n: int, bar) -> dict:
+        """The needed metrics of ``n`` designs; each design alone where the batch fails."""
         try:
             out = self._run(values, n, self.spec.sweep.chunk_size, bar)
         except RideComfortError as exc:
@@ -126,15 +152,13 @@ class DesignProblem:
             if out is None:
                 raise exc from None
             self.unusable += len(failed)
-        for name, _, expr in self.spec.objectives:       # expression objectives, per condition
-            if expr is not None:
-                out[name] = np.asarray(expr.evaluate({k: out[k] for k in expr.names}), float)
-        self.evaluations += n
         return out
 
-    def _run(self, values: dict, n: int, size: int, bar) -> dict:
-        """The metrics of ``n`` designs' parameter ``values`` [SI], in chunks of ``size``."""
-        tasks = ({**self.base, "start": s, "stop": min(s + size, n),
+    def _run(self, values: dict, n: int, size: int, bar, metrics=()) -> dict:
+        """The metrics of ``n`` designs' parameter ``values`` [SI], in chunks of ``size``: the
+        needed ones, or with ``metrics=None`` all."""
+        base = self.base if metrics == () else {**self.base, "metrics": metrics}
+        tasks = ({**base, "start": s, "stop": min(s + size, n),
                   "values": {k: v[s:s + size] for k, v in values.items()}}
                  for s in range(0, n, size))
         out = None

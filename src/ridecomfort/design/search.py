@@ -140,7 +140,7 @@ def _single(problem: DesignProblem, x0=None) -> OptimizeResult:
                                                0.0, 1.0))
         u = _polish(memo, np.asarray(res.x, dtype=float)) if spec.polish else res.x
     x = problem.values(u)
-    metrics = problem.metrics(x)
+    metrics = problem.metrics(x, every=True)
     best = problem.design(x, metrics, 0)
     feasible = best["violation"] <= 0.0
     # Sobol initialisation rounds the population up to a power of 2 (scipy)
@@ -213,7 +213,7 @@ def _multi(problem: DesignProblem) -> OptimizeResult:
     order = np.lexsort(np.atleast_2d(memo(U)[0]).T[::-1])    # by the first objective
     U = U[order]
     x = problem.values(U)
-    metrics = problem.metrics(x)
+    metrics = problem.metrics(x, every=True)
     front = [problem.design(x, metrics, i) for i in range(x.shape[0])]
     if feasible and any(d["violation"] > 0 for d in front):
         raise RideComfortError("internal: NSGA-II returned an infeasible member of the front")

@@ -84,13 +84,15 @@ def evaluate_chunk(task: dict) -> dict:
     ----------
     task : dict
         One chunk's work: parameter values [SI], speeds [m/s], road Gd(n0) [m^3], waviness, breaks,
-        tolerance, ...
+        tolerance, optionally ``"metrics"`` (the names to compute; default all), ...
     """
     with warnings.catch_warnings(record=True) as caught:     # handed to the caller, see _rewarn
         vehicle = task["vehicle"]
         model = vehicle.builder(vehicle.default_parameters(**task["values"]),
                                 axle_positions=task["axle_positions"],
                                 gravity=task.get("gravity", 0.0))
+        if task.get("metrics"):                     # only these (an optimiser's), else all
+            model = model.with_metrics(task["metrics"])
         gd0 = np.asarray(task["gd0"])
         scale = np.sqrt(gd0 / gd0[0])
         road = Road(float(gd0[0]), task["waviness"], breaks=task["breaks"])
