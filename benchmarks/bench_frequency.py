@@ -52,7 +52,9 @@ ACCURACY = 1e-4         # every method's metrics must match the dense reference 
 
 
 def model_of(values: dict, sel=slice(None)):
-    return tractor_semitrailer(default_parameters(**{k: v[sel] for k, v in values.items()}))
+    """The truck computing the thesis's six metrics (as the thesis studies do), for all methods."""
+    return tractor_semitrailer(default_parameters(**{k: v[sel] for k, v in values.items()})
+                               ).with_metrics(METRICS)
 
 
 def metrics_of(model, plan, ms: np.ndarray) -> dict:

@@ -221,10 +221,11 @@ def run_case(name: str, *, speed: float = THESIS_SPEED, road: Road | None = None
     speed = iso8608.check_speed(speed)
     base = base if base is not None else default_parameters()
     vehicle = dict(axle_positions=axle_positions, gravity=gravity)
-    base_eval = evaluate(tractor_semitrailer(base, **vehicle), speed, road)
+    # the thesis's metrics only: the engine's work grows with the outputs the metrics need
+    base_eval = evaluate(tractor_semitrailer(base, **vehicle).with_metrics(METRICS), speed, road)
     base_metrics = {k: base_eval.metrics[k] for k in METRICS}
     grid, values = case_parameters(case, base)
-    model = tractor_semitrailer(base.with_values(**values), **vehicle)
+    model = tractor_semitrailer(base.with_values(**values), **vehicle).with_metrics(METRICS)
     # the case varies a few struts of one vehicle: a rank-r update of its receptances
     ev = evaluate(model, speed, road, engine="update")
     for k in METRICS:
