@@ -9,7 +9,8 @@ optimize_seat.toml). In one run, interleaved rounds time
 (a) the engine's raw rate: ``frequency.evaluate`` of a batch of random designs of the same
     variables (the update engine, one core, its base receptances cached as they are across a
     search's generations), at the optimiser's batch sizes (32, differential evolution's
-    population; 100, NSGA-II's) and at 1000;
+    population; 100, NSGA-II's) and at 1000, computing the two metrics the search needs (as the
+    search does: ``LinearModel.with_metrics``);
 (b) the optimiser's rate: designs evaluated / wall time of ``design.optimize`` (everything: the
     search's own work, the chunks, the polish's single designs), differential evolution on the
     seat spec and NSGA-II with population 100 for 100 generations (objectives: seat vertical
@@ -42,13 +43,16 @@ NSGA = SEAT.replace('[objectives]\nseat_vertical_wrms = "min"',
     "seed = 11", "seed = 11\npopulation = 100\ngenerations = 100").replace(
     "seat_vertical_deflection_rms = { max = 0.005 }", "seat_vertical_deflection_rms = { max = 0.01 }")
 
+#: The metrics both searches need (objectives and constraints), all the search computes.
+NEEDED = ("seat_vertical_wrms", "seat_vertical_deflection_rms")
+
 
 def raw_rate(n: int, seed: int) -> float:
     """Configurations/s of one ``evaluate`` of ``n`` random seat designs [1/s]."""
     rng = np.random.default_rng(seed)
     values = {"k_sz": np.exp(rng.uniform(np.log(2000), np.log(20000), n)),
               "c_sz": rng.uniform(100, 3000, n), "b_sz": rng.uniform(0, 100, n)}
-    model = tractor_semitrailer(default_parameters(**values))
+    model = tractor_semitrailer(default_parameters(**values)).with_metrics(NEEDED)
     evaluate(model, 90 / 3.6, Road.iso("A"), engine="update", threads=1)      # warm: as in a
     t0 = time.perf_counter()                         # search, the base receptances are cached
     evaluate(model, 90 / 3.6, Road.iso("A"), engine="update", threads=1)
