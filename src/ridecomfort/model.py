@@ -591,6 +591,11 @@ class LinearModel:
         and (*batch_shape, n_out, m); without, a batch whose outputs vary is refused (a
         :class:`RideComfortError` naming the output): an engine that takes one output matrix
         for the batch would be wrong for all but one configuration.
+
+        Parameters
+        ----------
+        batched : bool
+            Per configuration (a leading batch shape) instead of one for the batch.
         """
         inputs = tuple(r.name for r in self.road_inputs)
         outputs, batch = self.outputs, self.batch_shape if batched else ()
@@ -638,7 +643,13 @@ class LinearModel:
     def with_fixed_outputs(self, index: int) -> "LinearModel":
         """The model with every output coefficient taken at configuration ``index`` of the
         flattened batch (scalars): the output matrices of that configuration for the whole
-        batch."""
+        batch.
+
+        Parameters
+        ----------
+        index : int
+            The configuration's position in the flattened batch [-].
+        """
         batch = self.batch_shape
 
         def at(value):
