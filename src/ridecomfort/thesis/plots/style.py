@@ -182,12 +182,21 @@ def save(fig: Figure, directory, stem: str, formats: Sequence[str] = ("png", "sv
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
     out = {}
+    engine = fig.get_layout_engine()
     with matplotlib.rc_context(STYLE):
-        for fmt in formats:
-            path = directory / f"{stem}.{fmt}"
-            fig.savefig(path, dpi=PNG_DPI if fmt == "png" else None, format=fmt,
-                        metadata=_metadata(fmt))
-            out[fmt] = path
+        try:
+            for i, fmt in enumerate(formats):
+                path = directory / f"{stem}.{fmt}"
+                fig.savefig(path, dpi=PNG_DPI if fmt == "png" else None, format=fmt,
+                            metadata=_metadata(fmt))
+                out[fmt] = path
+                if i == 0 and engine is not None:
+                    # the constrained layout is solved once (in figure-relative coordinates,
+                    # the same for every format): each further format only draws, ~2x faster
+                    fig.set_layout_engine("none")
+        finally:
+            if engine is not None:
+                fig.set_layout_engine(engine)
     return out
 
 
