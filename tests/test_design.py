@@ -174,6 +174,8 @@ BAD = [
     ("[variables]\nk_s = [1, 2]\n[objectives]\nbody_vertical_wrms = \"min\"\n",
      "give bounds"),
     ("[variables\n", "optimisation spec"),
+    ('metrics = ["body_vertical_wrms"]\n[variables]\nk_s = { min = 1000, max = 2000 }\n'
+     '[objectives]\nbody_vertical_wrms = "min"\n', "unknown key 'metrics'"),
 ]
 
 

@@ -225,6 +225,18 @@ def grid_sweep():
     return sweep.run_sweep(spec_of(GRID), workers=1, progress=False)
 
 
+def test_a_sweep_computes_the_metrics_its_spec_names(grid_sweep):
+    """metrics = [...]: those (a vector sum with the metrics it combines) and no others, equal
+    to the full sweep's to within the quadrature tolerance."""
+    ds = sweep.run_sweep(spec_of('metrics = ["seat_combined_wrms", "cab_deflection_rms"]\n'
+                                 + GRID), workers=1, progress=False)
+    assert sorted(k for k in ds.data_vars if k != "quadrature_error") == [
+        "cab_deflection_rms", "seat_combined_wrms", "seat_fore_aft_wrms", "seat_vertical_wrms"]
+    for name in ds.data_vars:
+        if name != "quadrature_error":
+            np.testing.assert_allclose(ds[name].values, grid_sweep[name].values, rtol=1e-5)
+
+
 def test_csv_is_a_plain_table_with_units_in_its_headers(tmp_path, grid_sweep):
     """pandas.read_csv alone: one row per configuration x speed x road, numeric metrics."""
     import pandas as pd
@@ -318,6 +330,11 @@ BAD = [
     ("[parameters]\nb_cfz = { start = 0, stop = 1, stepp = 0.1 }\n", "did you mean step"),
     ("", "[parameters]"),
     ("[parameters]\nb_cfz = [0, 1]\nspeeds_kmh = [90]\n", "top-level key"),
+    ('metrics = ["seat_combined"]\n[parameters]\nb_cfz = [0, 1]\n',
+     "no metric 'seat_combined' (did you mean seat_combined_wrms?)"),
+    ('metrics = "seat_vertical_wrms"\n[parameters]\nb_cfz = [0, 1]\n', "must be a list"),
+    ('metrics = ["cab_deflection_rms", "cab_deflection_rms"]\n[parameters]\nb_cfz = [0, 1]\n',
+     "twice"),
 ]
 
 

@@ -57,7 +57,9 @@ __all__ = ["OptimizeSpec", "Constraint", "load_optimize_spec", "parse_optimize_s
 #: Keys of an optimisation spec of its own (the rest are a sweep spec's).
 _OWN_KEYS = ("variables", "objectives", "constraints", "combine", "population", "generations",
              "polish")
-_SWEEP_KEYS = tuple(k for k in _SPEC_KEYS if k not in ("design", "samples", "parameters"))
+# not "metrics": a search computes the metrics its objectives and constraints need
+_SWEEP_KEYS = tuple(k for k in _SPEC_KEYS if k not in ("design", "samples", "parameters",
+                                                       "metrics"))
 SENSES = ("min", "max")
 DEFAULT_GENERATIONS = 100
 MAX_DESIGNS = 10_000          # population x generations x conditions refused above 1e7

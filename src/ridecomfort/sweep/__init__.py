@@ -11,6 +11,8 @@ road classes and a design::
     road_waviness = [2.0, 1.5]       # optional: w [-] (default 2), or one per band ...
     road_breaks = [0.1]              # ... split at these spatial frequencies [cycles/m]
     gravity = true                   # optional: gravity's geometric stiffness (default false)
+    metrics = ["seat_combined_wrms"] # optional: compute only these (default: every metric of
+                                     # the vehicle; the work grows with the outputs they need)
 
     [parameters]                     # grid: lists or ranges of values
     cab_natural_frequency = { start = 0.8, stop = 1.6, num = 5 }      # [Hz], eq. 64
@@ -34,7 +36,8 @@ c_cfz = c_crz by eq. 64-65 (:func:`ridecomfort.suspension.cab_suspension`), and
 ``seat_natural_frequency`` / ``seat_damping_ratio`` set k_sx = k_sz and c_sx = c_sz
 (:func:`ridecomfort.suspension.seat_suspension`), as the thesis's cases do.
 
-The result is an :class:`xarray.Dataset` of every metric [SI] over the swept parameters (grid:
+The result is an :class:`xarray.Dataset` of every metric [SI] (or of ``metrics``, with the
+metrics their vector sums combine) over the swept parameters (grid:
 one dimension each) or over ``sample`` (random designs, parameters as coordinates), times
 ``speed_kmh`` and ``road_class``. Configurations are evaluated in chunks (bounded memory), locally
 in processes or on a Dask distributed cluster; the chunks and the arithmetic are the same either

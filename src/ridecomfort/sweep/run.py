@@ -61,6 +61,7 @@ def task_base(spec: SweepSpec) -> dict:
             "axle_positions": spec.axle_positions,
             "gravity": STANDARD_GRAVITY if spec.gravity else 0.0,
             "tol": spec.tol, "report": sorted(_derived_targets(spec)),
+            "metrics": spec.metrics or None,
             "vehicle": vehicle_for(spec)}         # pickled by reference (module functions)
 
 

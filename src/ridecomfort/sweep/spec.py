@@ -51,7 +51,7 @@ _PAIRS = {"cab": ("cab_natural_frequency", "cab_damping_ratio"),
 _SITE_MASS = {"cab": "m_c", "seat": "m_s"}
 _TOP_KEYS = ("design", "speeds_kmh", "road_classes", "road_waviness", "road_breaks", "samples",
              "seed", "axle_positions", "tol", "chunk_size", "parameters", "fixed", "title",
-             "gravity", "vehicle", "networks", "added_parameters")
+             "gravity", "vehicle", "networks", "added_parameters", "metrics")
 _GRID_KEYS = ("start", "stop", "step", "num", "log")
 _BOUND_KEYS = ("min", "max", "log")
 
@@ -308,6 +308,9 @@ class SweepSpec:
         Include gravity's geometric stiffness (:mod:`ridecomfort.gravity`).
     vehicle : VehicleRef
         The vehicle swept (the spec's ``vehicle`` key; default the thesis's truck).
+    metrics : tuple of str
+        The metrics and vector sums computed (the spec's ``metrics`` key); empty: all the
+        vehicle's. The engine's work grows with the outputs the metrics need.
     """
 
     design: str
@@ -326,6 +329,7 @@ class SweepSpec:
     road_breaks: tuple = ()          # [cycles/m] between the bands of road_waviness (iso8608.Road)
     gravity: bool = False            # gravity's geometric stiffness (ridecomfort.gravity)
     vehicle: VehicleRef = VehicleRef()   # the thesis's truck unless the spec names another
+    metrics: tuple = ()              # computed metrics; () for all the vehicle's
 
     @property
     def n_configurations(self) -> int:
@@ -440,10 +444,29 @@ def spec_from_table(table: dict, text: str, source: str = "<spec>") -> SweepSpec
                                f"of work arrays per 1000 configurations), got {chunk}")
     spec = SweepSpec(design, dims, fixed, speeds, roads, waviness, samples, seed, axles, tol, chunk,
                      str(table.get("title", "")), text, road_breaks=breaks,
-                     gravity=_flag(table.get("gravity", False), "gravity"), vehicle=vehicle)
+                     gravity=_flag(table.get("gravity", False), "gravity"), vehicle=vehicle,
+                     metrics=_metric_names(table.get("metrics"), vehicle))
     # the base vehicle with the fixed values must itself be valid
     parameter_values(spec, {d.name: np.array([_representative(d)]) for d in dims})
     return spec
+
+
+def _metric_names(value, vehicle: VehicleRef) -> tuple:
+    """The spec's ``metrics = ["NAME", ...]``, each a metric or vector sum of the vehicle."""
+    if value is None:
+        return ()
+    if not isinstance(value, list) or not value or not all(isinstance(v, str) for v in value):
+        raise RideComfortError('metrics must be a list of metric names, e.g. metrics = '
+                               '["seat_vertical_wrms"]')
+    if len(set(value)) != len(value):
+        raise RideComfortError("metrics lists a name twice")
+    model = vehicle_for(vehicle).builder(vehicle_for(vehicle).default_parameters())
+    known = [m.name for m in model.metrics] + [v.name for v in model.vector_sums]
+    for name in value:
+        if name not in known:
+            raise RideComfortError(f"metrics: {vehicle.name} has no metric {name!r}"
+                                   f"{suggest(name, known)}; it has {', '.join(known)}")
+    return tuple(value)
 
 
 def _road_bands(table: dict) -> tuple:
