@@ -32,6 +32,7 @@ configurations); the assembled matrices then have shape ``batch + (n, n)``.
 """
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field, replace
 from typing import Callable, Mapping
 
@@ -481,8 +482,11 @@ class LinearModel:
         raise KeyError(f"model {self.name!r} has no output {name!r}; it has {self.output_names}")
 
     # ------------------------------------------------------------------ assembly
-    @property
+    @functools.cached_property
     def batch_shape(self) -> tuple[int, ...]:
+        """The broadcast shape of every batched value (k, c, b, masses, coefficients) [-]: one
+        per model (it is frozen; ``dataclasses.replace`` makes a new one), as an optimiser
+        asks for it several times a generation."""
         values = [t.mass for t in self.inertias]
         values += [v for t in self.inertias for v in t.velocity.values()]
         for s in self.struts:
