@@ -168,3 +168,19 @@ def test_ctrl_c_stops_the_study_and_its_workers_in_one_line_writing_nothing(tmp_
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130 and err.strip() == "ridecomfort study: interrupted", err
     assert not out.exists()
+
+
+def test_the_conclusions_name_the_layouts_that_meet_no_travel_limit():
+    from ridecomfort.thesis.report.layouts import conclusions
+
+    def result(site, layout, objective, feasible=True):
+        return study.LayoutResult(site, layout, False, objective, 0.001, 0.002, feasible,
+                                  {"k": 1.0}, 10)
+
+    results = [result("seat vertical", "S1", 0.26), result("seat vertical", "S3", 0.19),
+               result("cab rear vertical", "S1", 0.41),
+               result("cab rear vertical", "S4", 0.45, feasible=False)]
+    text = conclusions(results, {})
+    assert "No design found meets the travel limit for S4 at the cab rear vertical" in text
+    assert "S4 at cab rear vertical" not in text          # not ranked as a feasible design
+    assert "No design found" not in conclusions(results[:3], {})

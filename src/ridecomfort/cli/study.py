@@ -35,7 +35,8 @@ def register(sub) -> None:
                         "fore-aft, cab front vertical, cab rear vertical, cab front fore-aft) and "
                         "each of Smith's layouts S1-S8 and Ning's device, the values that "
                         "minimise the seat's a_w (seat_combined_wrms, worst over 60 and 90 km/h "
-                        "on classes A and B) with the site's RMS travel at most the thesis "
+                        "on classes A and B) with the site's RMS travel (its own element's "
+                        "stroke) at most the thesis "
                         "suspension's, without and with gravity; writes DIR/layouts.json, "
                         "layouts.csv and layouts.md (90 optimisations: minutes; --workers)")
     p.add_argument("--out", default="out", metavar="DIR", help="output directory (default: out)")

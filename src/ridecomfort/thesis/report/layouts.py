@@ -117,6 +117,11 @@ def conclusions(results, meta) -> str:
             f"{r.layout} at {r.site} ({100 * (r.objective / s1[r.site].objective - 1):+.0f} %)"
             for r in worse) + f"; their best designs use a main spring {np.median(ratios):.1f}x "
                               "as stiff as S1's (median) to hold the travel limit.")
+    infeasible = [r for r in plain if not r.feasible]
+    if infeasible:
+        out.append("No design found meets the travel limit for " + ", ".join(
+            f"{r.layout} at the {r.site}" for r in infeasible) + " (the table gives the least "
+            "violating design's a_w).")
     heavy = {(r.site, r.layout): r for r in results if r.gravity}
     if heavy:
         shifts = [abs(heavy[r.site, r.layout].objective / r.objective - 1) for r in plain
