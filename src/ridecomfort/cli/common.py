@@ -26,8 +26,23 @@ __all__ = [
     "add_road_options", "add_run_options", "parse_assignments", "chosen_vehicle",
     "vehicle_from_args", "vehicle_and_model", "dof_count", "vehicle_title",
     "speed_from_args", "road_from_args", "number_list", "to_jsonable", "strict_json", "print_json",
-    "prepare_out_dir", "add_thesis_condition_options", "thesis_condition",
+    "prepare_out_dir", "add_thesis_condition_options", "thesis_condition", "display_unit",
 ]
+
+#: How the console shows a metric of an SI unit: (factor, unit). Deflections read in mm, as
+#: suspension travel is quoted; files and --json keep SI.
+_DISPLAY = {"m": (1000.0, "mm")}
+
+
+def display_unit(unit: str) -> tuple[float, str]:
+    """(factor, unit) to print a value of SI ``unit`` with on the console (m -> mm).
+
+    Parameters
+    ----------
+    unit : str
+        The SI unit, e.g. ``"m"`` or ``"m/s^2"``.
+    """
+    return _DISPLAY.get(unit, (1.0, unit))
 
 
 # --------------------------------------------------------------- argparse value types

@@ -2,13 +2,10 @@
 from __future__ import annotations
 
 from ..frequency import evaluate
-from .common import (add_road_options, add_vehicle_options, print_json, road_from_args,
-                     speed_from_args, vehicle_and_model, vehicle_title)
+from .common import (add_road_options, add_vehicle_options, display_unit, print_json,
+                     road_from_args, speed_from_args, vehicle_and_model, vehicle_title)
 
 __all__ = ["register", "run"]
-
-_DISPLAY = {"m/s^2": (1.0, "m/s^2"), "m": (1000.0, "mm")}
-
 
 def register(sub) -> None:
     """Add this verb's subparser and its options to ``sub``.
@@ -65,7 +62,7 @@ def run(args) -> int:
     print(f"{vehicle_title(vehicle, args.gravity)} at {args.speed_kmh:g} km/h on {road.name} "
           f"(Gd(n0) = {road.gd0:.3g} m^3, w = {road.waviness_text})")
     width = max(len(n) for n in ev.metrics)
-    shown = {n: _DISPLAY.get(u, (1.0, u)) for n, u in ev.units.items()}
+    shown = {n: display_unit(u) for n, u in ev.units.items()}
     u_width = max(6, *(len(u) for _, u in shown.values()))
     for name, value in ev.metrics.items():
         scale, unit = shown[name]

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import time
 
-from .common import positive_int, prepare_out_dir, print_json
+from .common import display_unit, positive_int, prepare_out_dir, print_json
 
 __all__ = ["register", "run"]
 
@@ -78,15 +78,18 @@ def run(args) -> int:
     head = "best design" if result.feasible else "least violating design"
     print(f"  {head}:")
     dims = {d.name: d.unit for d in spec.sweep.dimensions}
+    width = max(28, *(len(k) for k in (*result.best["parameters"], *result.best["metrics"])))
     for k, v in result.best["parameters"].items():
-        print(f"    {k:<28s} {v:12.6g} {dims[k]}")
+        print(f"    {k:<{width}s} {v:12.6g} {dims[k]}")
     senses = {m: s for m, s, _ in spec.objectives}
     bounds = {c.metric: c for c in spec.constraints}
     for k, v in result.best["metrics"].items():
+        scale, unit = display_unit(units.get(k, ""))      # lengths in mm, as evaluate shows them
         note = (f"  ({senses[k]})" if k in senses else
-                f"  (<= {bounds[k].hi:g})" if k in bounds and bounds[k].hi < float("inf") else
-                f"  (>= {bounds[k].lo:g})" if k in bounds else "")
-        print(f"    {k:<28s} {v:12.6g} {units.get(k, '')}{note}")
+                f"  (<= {scale * bounds[k].hi:g} {unit})".rstrip() if k in bounds
+                and bounds[k].hi < float("inf") else
+                f"  (>= {scale * bounds[k].lo:g} {unit})".rstrip() if k in bounds else "")
+        print(f"    {k:<{width}s} {scale * v:12.6g} {unit}{note}")
     if len(result.front) > 1:
         print(f"  front: {len(result.front)} non-dominated designs"
               + ("" if args.out else " (--out DIR writes them)"))

@@ -19,8 +19,8 @@ from ..outputs import figure_png
 from ..vehicles.builder import metric_unit
 from ..time_metrics import frequency_reference
 from ..timedomain import estimated_run_time, recorded_samples, run_plan, simulate_road
-from .common import (add_road_options, add_run_options, add_vehicle_options, prepare_out_dir,
-                     print_json, road_from_args, speed_from_args, to_jsonable, vehicle_and_model,
+from .common import (add_road_options, add_run_options, add_vehicle_options, display_unit,
+                     prepare_out_dir, print_json, road_from_args, speed_from_args, to_jsonable, vehicle_and_model,
                      vehicle_title, write_files_atomic)
 
 __all__ = ["KEYS", "RECORD_S", "MAX_MINUTES", "PROGRESS_AFTER_S", "register", "run"]
@@ -30,7 +30,6 @@ __all__ = ["KEYS", "RECORD_S", "MAX_MINUTES", "PROGRESS_AFTER_S", "register", "r
 KEYS = ("seat_fore_aft_wrms", "seat_vertical_wrms", "seat_fore_aft_vdv", "seat_vertical_vdv",
         "seat_fore_aft_mtvv", "seat_vertical_mtvv", "seat_fore_aft_crest_factor",
         "seat_vertical_crest_factor", "cab_deflection_rms")
-_DISPLAY = {"m": (1000.0, "mm")}
 #: Default window of time histories kept for simulation.csv and simulation.png [s].
 RECORD_S = 120.0
 #: Default limit on the estimated run time [min].
@@ -187,7 +186,7 @@ def run(args) -> int:
           f"m^3, w = {road.waviness_text}): {profile.x_end:g} m road, seed {args.seed}, "
           f"{duration:.1f} s at {fs:g} Hz{window}")
     width = max(len(n) for n in metrics)
-    shown = {n: _DISPLAY.get(te.units[n], (1.0, te.units[n])) for n in metrics}
+    shown = {n: display_unit(te.units[n]) for n in metrics}
     u_width = max(8, *(len(u) for _, u in shown.values()))
     for name, value in metrics.items():
         scale, unit = shown[name]
