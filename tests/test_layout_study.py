@@ -184,3 +184,16 @@ def test_the_conclusions_name_the_layouts_that_meet_no_travel_limit():
     assert "No design found meets the travel limit for S4 at the cab rear vertical" in text
     assert "S4 at cab rear vertical" not in text          # not ranked as a feasible design
     assert "No design found" not in conclusions(results[:3], {})
+
+
+def test_a_tie_goes_to_the_conventional_or_simpler_layout():
+    def result(layout, objective, feasible=True):
+        return study.LayoutResult("cab front fore-aft", layout, False, objective, 1e-5, 1e-5,
+                                  feasible, {"k": 1.0}, 10)
+
+    by = {r.layout: r for r in (result("S1", 0.42251), result("S3", 0.42250),
+                                result("S5", 0.42249), result("Ning", 0.41, feasible=False))}
+    assert study.best_layout(by) == "S1"                     # within 0.1 %: S1
+    by["S3"] = result("S3", 0.40)
+    assert study.best_layout(by) == "S3"                     # 5 % lower: S3
+    assert study.best_layout({"Ning": result("Ning", 0.41, feasible=False)}) is None

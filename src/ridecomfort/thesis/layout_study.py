@@ -44,7 +44,7 @@ __all__ = ["SITES", "LAYOUTS", "BOUNDS", "SPEEDS_KMH", "ROAD_CLASSES", "OBJECTIV
            "LayoutResult", "site_spec_text", "travel_limits", "run_layout_study",
            "study_table", "table_rows", "study_markdown", "study_fronts", "front_spec_text", "optimise_site", "network_text", "results_json", "results_csv", "baseline",
            "promising", "comfort_travel_front", "study_json", "CONTAINS", "ORDER",
-           "optimise_site_layouts",
+           "optimise_site_layouts", "best_layout", "TIE",
            "results_from_json"]
 
 #: The inerter sites: element name -> (parameter suffix, travel metric, largest inertance [kg]).
@@ -509,7 +509,8 @@ def results_from_json(text: str) -> tuple:
 
 def table_rows(results: list, gravity: bool = False) -> tuple:
     """(layouts, rows) of the study's table for one gravity setting: per site ``(site, travel
-    limit [m], cells, best layout or None)``, a cell per layout ``(text, feasible)`` with the
+    limit [m], cells, best layout (:func:`best_layout`) or None)``, a cell per layout
+    ``(text, feasible)`` with the
     seat a_w [m/s^2] and its change from S1 (the conventional spring and damper optimised the
     same way), or None where the layout was not run.
 
@@ -532,11 +533,30 @@ def table_rows(results: list, gravity: bool = False) -> tuple:
             change = (f" ({100 * (r.objective / s1.objective - 1):+.1f} %)"
                       if r is not None and s1 is not None and lay != "S1" else "")
             cells.append(None if r is None else (f"{r.objective:.4f}{change}", r.feasible))
-        best = min((r for r in by.values() if r.feasible), key=lambda r: r.objective,
-                   default=None)
-        rows.append((site, next(iter(by.values())).limit, cells,
-                     None if best is None else best.layout))
+        rows.append((site, next(iter(by.values())).limit, cells, best_layout(by)))
     return layouts, rows
+
+
+#: Layouts within this share of the lowest seat a_w tie [-]: the search's own spread is ~0.1 %.
+TIE = 1e-3
+
+
+def best_layout(by: dict) -> str | None:
+    """The best layout at a site: the first, in the order S1-S8, Ning (:data:`LAYOUTS`), of the
+    feasible ones whose seat a_w is within :data:`TIE` of the lowest, so that a tie goes to the
+    conventional or simpler layout; None if none is feasible.
+
+    Parameters
+    ----------
+    by : dict of str to LayoutResult
+        The site's results by layout.
+    """
+    feasible = [r for r in by.values() if r.feasible]
+    if not feasible:
+        return None
+    lowest = min(r.objective for r in feasible)
+    return next(lay for lay in LAYOUTS if lay in by and by[lay].feasible
+                and by[lay].objective <= lowest * (1 + TIE))
 
 
 def study_table(results: list, gravity: bool = False) -> str:

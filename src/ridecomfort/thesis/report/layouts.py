@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..layout_study import SITES, results_from_json, table_rows
+from ..layout_study import SITES, TIE, results_from_json, table_rows
 from .render import Cell, Table
 
 __all__ = ["layout_section", "SECTION"]
@@ -41,7 +41,9 @@ def _tables(results, meta) -> list:
                   "cab_front_fore_aft_deflection_rms for the cab's front fore-aft bushing); in "
                   "brackets the change from S1, the "
                   "conventional spring and damper optimised the same way. Highlighted: no "
-                  "feasible design found."
+                  "feasible design found. Best: the first layout, in the columns' order, within "
+                  f"{100 * TIE:g} % of the site's lowest feasible a_w (a tie goes "
+                  "to the simpler layout)."
                   + (f" The thesis's own suspension (no inerter): {a0:.4f} m/s^2." if a0 else "")
                   + " ridecomfort study layouts --out DIR writes these numbers (layouts.csv "
                     "holds each design's values).")))
