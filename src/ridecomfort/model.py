@@ -378,6 +378,11 @@ class Matrices:
     Mf: np.ndarray
 
 
+def _coefficients(output: "Output") -> list:
+    """An output's coefficients on the DOFs and the road inputs, scalars or batch arrays."""
+    return [*output.dofs.values(), *output.road.values()]
+
+
 @dataclass(frozen=True)
 class LinearModel:
     """A linear vehicle model: degrees of freedom, elements, outputs and road inputs, as data.
@@ -603,11 +608,9 @@ class LinearModel:
         """
         inputs = tuple(r.name for r in self.road_inputs)
         outputs, batch = self.outputs, self.batch_shape if batched else ()
-        if not batched and any(np.ndim(v) for v in self._output_values()):
-            if self.outputs_vary():
-                name = next(o.name for o in self.outputs
-                            if any(np.ndim(v) and np.ptp(v) for v in (*o.dofs.values(),
-                                                                      *o.road.values())))
+        if not batched and any(np.ndim(v) for o in outputs for v in _coefficients(o)):
+            name = self._varying_output()
+            if name is not None:
                 raise RideComfortError(
                     f"output {name!r} of model {self.name!r} varies over the batch (the "
                     "geometry it depends on does); evaluate its configurations one at a time")
@@ -615,9 +618,6 @@ class LinearModel:
         Cq = np.stack([self._row(o.dofs, self.dofs, batch) for o in outputs], axis=-2)
         Cu = np.stack([self._row(o.road, inputs, batch) for o in outputs], axis=-2)
         return Cq, Cu
-
-    def _output_values(self):
-        return [v for o in self.outputs for v in (*o.dofs.values(), *o.road.values())]
 
     def with_metrics(self, names) -> "LinearModel":
         """The model computing only the metrics and vector sums ``names`` (and the metrics those
@@ -642,7 +642,12 @@ class LinearModel:
 
     def outputs_vary(self) -> bool:
         """Do the output coefficients differ between the batch's configurations?"""
-        return any(np.ndim(v) and np.ptp(v) for v in self._output_values())
+        return self._varying_output() is not None
+
+    def _varying_output(self) -> str | None:
+        """The first output whose coefficients differ over the batch, or None."""
+        return next((o.name for o in self.outputs
+                     if any(np.ndim(v) and np.ptp(v) for v in _coefficients(o))), None)
 
     def with_fixed_outputs(self, index: int) -> "LinearModel":
         """The model with every output coefficient taken at configuration ``index`` of the

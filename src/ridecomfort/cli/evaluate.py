@@ -7,6 +7,7 @@ from .common import (add_road_options, add_vehicle_options, display_unit, print_
 
 __all__ = ["register", "run"]
 
+
 def register(sub) -> None:
     """Add this verb's subparser and its options to ``sub``.
 

@@ -20,8 +20,8 @@ from ..vehicles.builder import metric_unit
 from ..time_metrics import frequency_reference
 from ..timedomain import estimated_run_time, recorded_samples, run_plan, simulate_road
 from .common import (add_road_options, add_run_options, add_vehicle_options, display_unit,
-                     prepare_out_dir, print_json, road_from_args, speed_from_args, to_jsonable, vehicle_and_model,
-                     vehicle_title, write_files_atomic)
+                     prepare_out_dir, print_json, road_from_args, speed_from_args, to_jsonable,
+                     vehicle_and_model, vehicle_title, write_files_atomic)
 
 __all__ = ["KEYS", "RECORD_S", "MAX_MINUTES", "PROGRESS_AFTER_S", "register", "run"]
 

@@ -13,6 +13,7 @@ is 0), <= 0 where it holds, the largest over the conditions.
 """
 from __future__ import annotations
 
+from dataclasses import replace
 
 import numpy as np
 
@@ -43,8 +44,10 @@ class DesignProblem:
         needed = {c.metric for c in spec.constraints}
         for name, _, expr in spec.objectives:
             needed |= {name} if expr is None else set(expr.names)
-        # the search computes only what it needs (the engine's work grows with the outputs)
-        self.base = {**task_base(spec.sweep), "metrics": tuple(sorted(needed))}
+        # the search computes only what it needs (the engine's work grows with the outputs);
+        # a result is reported with every metric (``every``)
+        self.base = task_base(replace(spec.sweep, metrics=tuple(sorted(needed))))
+        self._every = task_base(replace(spec.sweep, metrics=()))
         self.evaluations = 0
         self.unusable = 0          # designs the engine could not evaluate (NaN metrics)
         self.units: dict = {}
@@ -119,7 +122,7 @@ class DesignProblem:
         out = self._needed(values, n, bar)
         if every:                   # in the vehicle's order; a failing design: the needed only
             try:
-                rest = self._run(values, n, self.spec.sweep.chunk_size, _NoBar(n), None)
+                rest = self._run(values, n, self.spec.sweep.chunk_size, _NoBar(n), self._every)
             except RideComfortError:
                 rest = {}
             out = {**{k: out.get(k, v) for k, v in rest.items()}, **out}
@@ -154,10 +157,10 @@ class DesignProblem:
             self.unusable += len(failed)
         return out
 
-    def _run(self, values: dict, n: int, size: int, bar, metrics=()) -> dict:
+    def _run(self, values: dict, n: int, size: int, bar, base: dict | None = None) -> dict:
         """The metrics of ``n`` designs' parameter ``values`` [SI], in chunks of ``size``: the
-        needed ones, or with ``metrics=None`` all."""
-        base = self.base if metrics == () else {**self.base, "metrics": metrics}
+        needed ones, or those of ``base`` (a :func:`task_base`)."""
+        base = self.base if base is None else base
         tasks = ({**base, "start": s, "stop": min(s + size, n),
                   "values": {k: v[s:s + size] for k, v in values.items()}}
                  for s in range(0, n, size))
@@ -169,7 +172,6 @@ class DesignProblem:
             for k, v in res["metrics"].items():
                 out[k][res["start"]:res["stop"]] = v
         return out
-
 
     def combined(self, metrics: dict, name: str, sense: str) -> np.ndarray:
         """A metric over the conditions as the spec combines it (worst or weighted) [SI], (n,).

@@ -47,7 +47,7 @@ import numpy as np
 from ..errors import ParameterError, RideComfortError
 from ..inputs import parse_toml, read_text_capped
 from ..parameters import suggest
-from ..sweep.spec import _TOP_KEYS as _SPEC_KEYS, SweepSpec, spec_from_table, vehicle_for
+from ..sweep.spec import _TOP_KEYS as _SPEC_KEYS, SweepSpec, metric_names, spec_from_table
 from ..sweep.spec import _integer as _count, _number as _finite     # one home for the checks
 from ..vehicles.expressions import ExpressionError, parse as parse_expression
 
@@ -140,21 +140,6 @@ def load_optimize_spec(path) -> OptimizeSpec:
     """
     path = Path(path)
     return parse_optimize_spec(read_text_capped(path, "optimisation spec"), str(path))
-
-
-def metric_names(sweep: SweepSpec) -> dict:
-    """{metric name: unit} of the spec's vehicle (its metrics and vector sums).
-
-    Parameters
-    ----------
-    sweep : SweepSpec
-        The spec (its vehicle, fixed values and networks).
-    """
-    vehicle = vehicle_for(sweep)
-    model = vehicle.builder(vehicle.default_parameters(**sweep.fixed))
-    names = {m.name: m.unit for m in model.metrics}
-    names.update({v.name: "m/s^2" for v in model.vector_sums})
-    return names
 
 
 def spec_units(spec: OptimizeSpec) -> dict:

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 import warnings
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import lru_cache, partial
 from pathlib import Path
 from typing import Callable, NamedTuple
@@ -33,7 +33,7 @@ from ..vehicles.tractor_semitrailer import (SPECS, default_parameters, tractor_s
 
 __all__ = ["DESIGNS", "DERIVED", "DEFAULT_CHUNK", "MAX_CHUNK", "MAX_DIMENSION_VALUES",
            "SweptVehicle", "VehicleRef", "vehicle_for", "Dimension", "SweepSpec", "load_spec",
-           "parse_spec", "spec_from_table", "design_points", "parameter_values"]
+           "parse_spec", "spec_from_table", "design_points", "parameter_values", "metric_names"]
 
 DESIGNS = ("grid", "lhs", "sobol")
 
@@ -408,8 +408,7 @@ def spec_from_table(table: dict, text: str, source: str = "<spec>") -> SweepSpec
     vehicle = _vehicle_ref(table.get("vehicle"), source)
     networks, added = _networks(table.get("networks")), _added(table.get("added_parameters"))
     if networks or added:
-        from dataclasses import replace as _replace
-        vehicle = _replace(vehicle, networks=networks, added=added)
+        vehicle = replace(vehicle, networks=networks, added=added)
         _described(vehicle.name, vehicle.text, networks, added)    # checked now: one line
     specs = vehicle_for(vehicle).specs
     dims = tuple(_dimension(name, entry, design, specs) for name, entry in params.items())
@@ -444,15 +443,30 @@ def spec_from_table(table: dict, text: str, source: str = "<spec>") -> SweepSpec
                                f"of work arrays per 1000 configurations), got {chunk}")
     spec = SweepSpec(design, dims, fixed, speeds, roads, waviness, samples, seed, axles, tol, chunk,
                      str(table.get("title", "")), text, road_breaks=breaks,
-                     gravity=_flag(table.get("gravity", False), "gravity"), vehicle=vehicle,
-                     metrics=_metric_names(table.get("metrics"), vehicle))
+                     gravity=_flag(table.get("gravity", False), "gravity"), vehicle=vehicle)
+    spec = replace(spec, metrics=_chosen_metrics(table.get("metrics"), spec))
     # the base vehicle with the fixed values must itself be valid
     parameter_values(spec, {d.name: np.array([_representative(d)]) for d in dims})
     return spec
 
 
-def _metric_names(value, vehicle: VehicleRef) -> tuple:
-    """The spec's ``metrics = ["NAME", ...]``, each a metric or vector sum of the vehicle."""
+def metric_names(sweep: SweepSpec) -> dict:
+    """{metric name: unit} of the spec's vehicle (its metrics and vector sums).
+
+    Parameters
+    ----------
+    sweep : SweepSpec
+        The spec (its vehicle, fixed values and networks).
+    """
+    vehicle = vehicle_for(sweep)
+    model = vehicle.builder(vehicle.default_parameters(**sweep.fixed))
+    names = {m.name: m.unit for m in model.metrics}
+    names.update({v.name: "m/s^2" for v in model.vector_sums})
+    return names
+
+
+def _chosen_metrics(value, spec: SweepSpec) -> tuple:
+    """The spec's ``metrics = ["NAME", ...]``, each a metric or vector sum of its vehicle."""
     if value is None:
         return ()
     if not isinstance(value, list) or not value or not all(isinstance(v, str) for v in value):
@@ -460,11 +474,10 @@ def _metric_names(value, vehicle: VehicleRef) -> tuple:
                                '["seat_vertical_wrms"]')
     if len(set(value)) != len(value):
         raise RideComfortError("metrics lists a name twice")
-    model = vehicle_for(vehicle).builder(vehicle_for(vehicle).default_parameters())
-    known = [m.name for m in model.metrics] + [v.name for v in model.vector_sums]
+    known = list(metric_names(spec))
     for name in value:
         if name not in known:
-            raise RideComfortError(f"metrics: {vehicle.name} has no metric {name!r}"
+            raise RideComfortError(f"metrics: {spec.vehicle.name} has no metric {name!r}"
                                    f"{suggest(name, known)}; it has {', '.join(known)}")
     return tuple(value)
 
